@@ -1,0 +1,28 @@
+"""granflow: event-driven simulation of hard granular particles.
+
+Units: disk diameter D = 1, body mass m = 1 unless set; time in units of the inverse
+shear rate. Angles counter-clockwise positive. See README.md and docs/.
+"""
+
+from .boundaries import Boundary, LeesEdwards, Periodic
+from .collision_log import CollisionLog
+from .contact import Body, time_to_contact
+from .errors import (GranflowError, InelasticCollapse, OverlapError,
+                     ParameterError)
+from .initial import initial_state
+from .integrators import EventDriven, Integrator
+from .rules import CollisionRule, NormalRestitution
+from .scene import Scene
+from .shapes import Disk, FusedDisks, Shape
+from .simulation import Simulation
+from .state import State
+from . import testing
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
+    "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
+    "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Scene", "Shape",
+    "Simulation", "State", "initial_state", "testing", "time_to_contact",
+]

@@ -1,0 +1,31 @@
+"""Exceptions raised by granflow.
+
+Every message says what is wrong and how to fix it.
+"""
+
+
+class GranflowError(Exception):
+    """Base class of every error granflow raises on purpose."""
+
+
+class ParameterError(GranflowError, ValueError):
+    """A parameter of a shape, rule, boundary, state or run is invalid."""
+
+
+class OverlapError(GranflowError, ValueError):
+    """A state handed to granflow has overlapping bodies."""
+
+
+class InelasticCollapse(GranflowError, RuntimeError):
+    """The collision rate diverged: a few bodies collide ever faster at one instant.
+
+    Attributes: ``time`` (simulation time at which it was detected), ``particles``
+    (indices of the bodies involved) and ``collisions`` (how many collisions those
+    bodies had within the vanishing interval).
+    """
+
+    def __init__(self, message, time=float("nan"), particles=(), collisions=0):
+        super().__init__(message)
+        self.time = time
+        self.particles = tuple(int(p) for p in particles)
+        self.collisions = int(collisions)

@@ -1,0 +1,131 @@
+"""``initial_state``: an overlap-free starting state at a given area fraction.
+
+Method (fast and never hanging, up to lattice packing):
+
+1. The box is square, side l = sqrt(n A / phi), A = the body's exact area.
+2. Bodies aligned with x sit on a rectangular lattice of ncol x nrow >= n sites whose
+   odd rows are shifted by o in x (o in {0, px/4, px/2}; this lets dumbbells nest). The
+   first lattice (fewest columns first) whose bodies keep a positive gap to all
+   neighbours is taken; n of its sites are chosen at random. If none fits, the area
+   fraction is beyond what this construction reaches and ParameterError says so.
+3. Rotating shapes are then melted: random velocities and spins, elastic event-driven
+   dynamics in a periodic box for ``melt`` time units (default 2 D / sqrt(T) for rotating
+   shapes, 0 for disks), which randomises orientations wherever there is room and can
+   never create an overlap.
+4. Velocities: Maxwellian at T = 1 (m <v'^2> / 2 = T per body), zero total peculiar
+   momentum, plus the boundary's shear profile v_x = shear_rate (y - ly/2); angular
+   velocities Maxwellian with I <omega^2> = T (zero for disks).
+"""
+
+import math
+
+import numpy as np
+
+from ._validate import finite, non_negative
+from .boundaries import Periodic
+from .contact import Body, gap
+from .errors import ParameterError
+from .rules import NormalRestitution
+from .scene import Scene
+from .state import State
+
+MIN_GAP = 1e-6  # lattice bodies are at least this far apart (length)
+
+
+def _lattice_gap(shape, px, py, offset):
+    """Smallest gap between an aligned body and its lattice neighbours (both row parities)."""
+    reach = 2.0 * shape.bounding_radius
+    worst = math.inf
+    origin = Body([0.0, 0.0], [0.0, 0.0])
+    nr = int(math.ceil(reach / py)) + 1
+    for parity in (0, 1):
+        for dr in range(-nr, nr + 1):
+            shift = offset * (((parity + dr) % 2) - parity)
+            ncx = int(math.ceil(reach / px)) + 1
+            for dc in range(-ncx, ncx + 1):
+                if dr == 0 and dc == 0:
+                    continue
+                x, y = dc * px + shift, dr * py
+                if math.hypot(x, y) > reach + 1e-12:
+                    continue
+                worst = min(worst, gap(shape, origin, shape, Body([x, y], [0.0, 0.0])))
+    return worst
+
+
+def _lattice(shape, n, side):
+    """(px, py, offset, ncol, nrow) of the overlap-free lattice with the widest gap.
+
+    Columns wider than the smallest disk and rows taller than half of it are tried.
+    """
+    dmin = float(np.min(shape.disks()[1]))
+    best = None
+    for ncol in range(1, int(side / dmin) + 1):
+        nrow = -(-n // ncol)
+        nrow += nrow % 2
+        px, py = side / ncol, side / nrow
+        if py < 0.5 * dmin:
+            continue
+        for offset in (0.0, 0.25 * px, 0.5 * px):
+            g = _lattice_gap(shape, px, py, offset)
+            if g > MIN_GAP and (best is None or g > best[0]):
+                best = (g, px, py, offset, ncol, nrow)
+    return None if best is None else best[1:]
+
+
+def _thermal_velocities(scene, state, rng, temperature=1.0):
+    """Maxwellian velocities and spins at T, zero peculiar momentum, plus the shear flow."""
+    shape, boundary = scene.shape, scene.boundary
+    n = state.n
+    v = rng.normal(size=(n, 2))
+    v -= v.mean(axis=0)
+    v *= math.sqrt(2.0 * n * temperature / (shape.mass * np.sum(v ** 2)))
+    v[:, 0] += boundary.streaming_velocity(state.positions[:, 1], state.box)
+    state.velocities = v
+    if type(shape).rotating:
+        w = rng.normal(size=n)
+        w *= math.sqrt(n * temperature / (shape.moment_of_inertia * np.sum(w ** 2)))
+        state.angular_velocities = w
+    else:
+        state.angular_velocities = np.zeros(n)
+
+
+def initial_state(scene, n, area_fraction, seed=None, melt=None):
+    """An overlap-free State of ``n`` bodies of ``scene.shape`` at ``area_fraction``.
+
+    See the module docstring for the method. ``melt`` (time units) overrides the
+    melting time; ``seed`` makes it reproducible.
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise ParameterError(f"n must be an integer >= 2, got {n!r}")
+    phi = finite("area_fraction", area_fraction)
+    if not 0.0 < phi < 1.0:
+        raise ParameterError(f"area_fraction must be in (0, 1), got {area_fraction!r}")
+    shape = scene.shape
+    rotating = type(shape).rotating
+    melt = (2.0 if rotating else 0.0) if melt is None else non_negative("melt", melt)
+    side = math.sqrt(n * shape.area / phi)
+    lattice = _lattice(shape, int(n), side)
+    if lattice is None:
+        raise ParameterError(
+            f"cannot place {n} bodies at area fraction {phi:.4g}: no aligned lattice in "
+            "a square box fits them without overlap. Lower area_fraction (aligned "
+            "dumbbells with L/D = 1 reach about 0.75 here) or build the State yourself.")
+    px, py, offset, ncol, nrow = lattice
+    rng = np.random.default_rng(seed)
+    sites = np.sort(rng.choice(ncol * nrow, size=n, replace=False))
+    col, row = sites % ncol, sites // ncol
+    pos = np.column_stack([(col + 0.5) * px + offset * (row % 2), (row + 0.5) * py])
+    pos[:, 0] %= side
+    state = State(pos, np.zeros((n, 2)), np.zeros(n), np.zeros(n), [side, side])
+    if rotating and melt > 0.0:
+        from .simulation import Simulation  # late import: simulation builds on this module
+
+        melt_scene = Scene(shape, NormalRestitution(1.0), Periodic())
+        _thermal_velocities(melt_scene, state, rng)
+        sim = Simulation(melt_scene, state)
+        sim.advance(melt, record=False)
+        state = sim.state
+        state.time = 0.0
+        state.angles = np.mod(state.angles, 2.0 * math.pi)
+    _thermal_velocities(scene, state, rng)
+    return state

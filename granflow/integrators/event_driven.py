@@ -1,0 +1,258 @@
+"""``EventDriven``: exact event-driven dynamics of hard bodies (DESIGN section 4).
+
+``EventDriven().bind(scene, state)`` returns an ``EventDrivenEngine`` that owns the
+compiled loop for the scene's component types and the arrays it works on (cells,
+event calendar, per-body clocks). ``Simulation`` drives it; nothing here runs Python
+per event.
+"""
+
+import math
+
+import attrs
+import numpy as np
+
+from .._validate import positive
+from ..collision_log import CollisionLog
+from ..errors import InelasticCollapse, OverlapError, ParameterError
+from ..state import State
+from . import event_loop as L
+from .base import Integrator
+from ..codegen import specialised
+
+OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
+
+
+def loop_for(scene, record):
+    """The compiled event loop module for this scene's component types."""
+    shape, rule, boundary = scene.shape, scene.rule, scene.boundary
+    sk, rk, bk = shape.kernels(), rule.kernels(), boundary.kernels()
+    kernels = {"shape_time_to_contact": sk.time_to_contact, "shape_contact": sk.contact,
+               "shape_gap": sk.gap, "rule_impulse": rk.impulse,
+               "boundary_image": bk.image}
+    flags = {"SHEARED": boundary.sheared, "ROTATING": type(shape).rotating,
+             "DISSIPATIVE": rule.dissipative, "RECORD": bool(record)}
+    return specialised("integrators/event_loop.py", kernels, flags)
+
+
+@attrs.frozen
+class EventDriven(Integrator):
+    """Exact event-driven integrator.
+
+    collapse_count: a body with more than this many consecutive collisions, each less
+    than ``collapse_time`` (in units of range / velocity scale) after the previous,
+    raises ``InelasticCollapse``. log_capacity: collisions buffered in compiled code
+    before they are handed to Python.
+    """
+
+    collapse_count: int = attrs.field(default=1000, converter=int)
+    collapse_time: float = attrs.field(default=1e-10, converter=lambda x: positive(
+        "collapse_time", x))
+    log_capacity: int = attrs.field(default=1 << 16, converter=int)
+
+    def bind(self, scene, state):
+        return EventDrivenEngine(self, scene, state)
+
+    def to_dict(self):
+        return {"type": "EventDriven", "collapse_count": self.collapse_count,
+                "collapse_time": self.collapse_time}
+
+
+def cell_geometry(shape, boundary, box):
+    """The engine's ``geo`` array [lx, ly, nx, ny, w, h, shear_rate, range].
+
+    range = 2 bounding radii, the largest centre distance at contact; cells are at
+    least that wide and tall. Raises ParameterError for a box under 2 ranges a side.
+    """
+    lx, ly = (float(v) for v in box)
+    rng = 2.0 * shape.bounding_radius
+    if lx < 2.0 * rng or ly < 2.0 * rng:
+        raise ParameterError(
+            f"box {lx:.4g} x {ly:.4g} is too small for bodies of bounding radius "
+            f"{shape.bounding_radius:.4g}: each side must be at least 4 bounding radii "
+            f"({2 * rng:.4g}); use more bodies or a lower area fraction")
+    nx = max(1, int(lx / (rng * (1.0 + 1e-9))))
+    ny = max(1, int(ly / (rng * (1.0 + 1e-9))))
+    return np.array([lx, ly, nx, ny, lx / nx, ly / ny, boundary.shear_rate, rng])
+
+
+def overlapping_pairs(loop, sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol=None):
+    """Sorted list of (i, j), i < j, overlapping by more than tol through any image."""
+    tol = OVERLAP_TOL * geo[7] if tol is None else tol
+    out = np.zeros((1024, 2), np.int64)
+    while True:
+        count = loop.overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0,
+                                       fs, tol, out)
+        if count <= len(out):
+            break
+        out = np.zeros((2 * count, 2), np.int64)
+    return sorted({(int(i), int(j)) for i, j in out[:count]})
+
+
+def _wrap_into_box(state, boundary):
+    """Positions into [0, lx) x [0, ly), applying the boundary's image shifts."""
+    lx, ly = state.box
+    pos, vel = state.positions, state.velocities
+    ky = np.floor(pos[:, 1] / ly)
+    pos[:, 1] -= ky * ly
+    top = pos[:, 1] >= ly  # rounding can land exactly on the upper side
+    pos[top, 1] -= ly
+    ky[top] += 1
+    pos[pos[:, 1] < 0.0, 1] = 0.0
+    pos[:, 0] -= ky * state.shear_offset
+    vel[:, 0] -= ky * boundary.shear_rate * ly
+    pos[:, 0] -= np.floor(pos[:, 0] / lx) * lx
+    pos[pos[:, 0] >= lx, 0] -= lx
+    pos[pos[:, 0] < 0.0, 0] = 0.0
+
+
+class EventDrivenEngine:
+    """The arrays and compiled loop of one running event-driven system."""
+
+    def __init__(self, integrator, scene, state):
+        state = state.copy()
+        state.validate()
+        self.scene = scene
+        self.integrator = integrator
+        shape, boundary = scene.shape, scene.boundary
+        n = state.n
+        state.shear_offset = float(state.shear_offset % state.box[0]) \
+            if boundary.sheared else 0.0
+        _wrap_into_box(state, boundary)
+        self.geo = cell_geometry(shape, boundary, state.box)
+        lx, ly, nx, ny, w, h, gamma, rng = self.geo
+        nx, ny = int(nx), int(ny)
+        self.time = state.time
+        self.sp = shape.params()
+        self.rp = scene.rule.params()
+        self.bp = boundary.params()
+        self.pos = np.ascontiguousarray(state.positions)
+        self.vel = np.ascontiguousarray(state.velocities)
+        self.ang = np.ascontiguousarray(state.angles)
+        self.angv = np.ascontiguousarray(state.angular_velocities)
+        self.tloc = np.zeros(n)
+        self.cnt = np.zeros(n, np.int64)
+        self.cell = np.zeros(n, np.int64)
+        self.head = np.full(nx * ny, -1, np.int64)
+        self.nxt = np.full(n, -1, np.int64)
+        self.prv = np.full(n, -1, np.int64)
+        self.band_x0 = np.zeros(ny)
+        self.ev_t = np.full(n, np.inf)
+        self.ev_j = np.zeros(n, np.int64)
+        self.ev_cnt = np.zeros(n, np.int64)
+        self.ev_ky = np.zeros(n, np.int64)
+        self.cr_t = np.full(n, np.inf)
+        self.cr_kind = np.zeros(n, np.int64)
+        self.m = 1 << max(1, (n - 1).bit_length())
+        self.tree = np.full(2 * self.m, -1, np.int64)
+        self.lastc = np.full(n, -np.inf)
+        self.burst = np.zeros(n, np.int64)
+        peculiar = self.vel.copy()
+        peculiar[:, 0] -= boundary.streaming_velocity(self.pos[:, 1], state.box)
+        vscale = math.sqrt(float(np.mean(np.sum(peculiar ** 2, axis=1))))
+        vscale = max(vscale, abs(gamma) * rng, 1e-300)
+        if boundary.sheared:
+            period = w / (abs(gamma) * h)
+        else:
+            period = 100.0 * rng / vscale
+        self.fs = np.zeros(8)
+        self.fs[L.F_OFFSET] = state.shear_offset
+        self.fs[L.F_PERIOD] = period
+        self.fs[L.F_REBASE] = period
+        self.fs[L.F_COLLAPSE_DT] = integrator.collapse_time * rng / vscale
+        self.ic = np.zeros(10, np.int64)
+        self.ic[L.I_COLLAPSE_N] = integrator.collapse_count
+        self.loops = {}
+        loop = self._loop(record=False)
+        loop.assign_cells(self.pos, self.cell, self.head, self.nxt, self.prv, self.geo,
+                          self.band_x0)
+        pairs = overlapping_pairs(loop, self.sp, self.bp, self.pos, self.ang, self.cell,
+                                  self.head, self.nxt, self.geo, self.band_x0, self.fs)
+        if pairs:
+            shown = ", ".join(f"({i}, {j})" for i, j in pairs[:10])
+            more = f" and {len(pairs) - 10} more" if len(pairs) > 10 else ""
+            raise OverlapError(
+                f"the initial state has {len(pairs)} overlapping pairs of bodies: "
+                f"{shown}{more}. Move them apart (granflow.initial_state makes "
+                "overlap-free states) or check the box size and shape.")
+        loop.predict_all(0.0, self.sp, self.bp, self.pos, self.vel, self.ang, self.angv,
+                         self.tloc, self.cnt, self.cell, self.head, self.nxt, self.geo,
+                         self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
+                         self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.m)
+        self.energy_lost = 0.0
+
+    def _loop(self, record):
+        if record not in self.loops:
+            self.loops[record] = loop_for(self.scene, record)
+        return self.loops[record]
+
+    def overlapping_pairs(self, tol=None):
+        """Sorted (i, j) pairs overlapping now by more than tol (default OVERLAP_TOL x
+        range). Bodies are synchronised between calls of ``advance``."""
+        return overlapping_pairs(self._loop(False), self.sp, self.bp, self.pos, self.ang,
+                                 self.cell, self.head, self.nxt, self.geo, self.band_x0,
+                                 self.fs, tol)
+
+    @property
+    def counters(self):
+        """Event counts since the engine was built."""
+        ic = self.ic
+        return {"collisions": int(ic[L.I_COLL]), "cell_crossings": int(ic[L.I_CROSS]),
+                "stale": int(ic[L.I_STALE]), "grazing": int(ic[L.I_GRAZE]),
+                "rebases": int(ic[L.I_REBASE]), "events": int(ic[L.I_EVENTS])}
+
+    def advance(self, duration, record=True):
+        """Advance by ``duration`` exactly; returns a CollisionLog (None if not record)."""
+        duration = float(duration)
+        if not math.isfinite(duration) or duration < 0.0:
+            raise ParameterError(f"duration must be finite and >= 0, got {duration!r}")
+        loop = self._loop(record)
+        cap = self.integrator.log_capacity if record else 0
+        buf = (np.zeros(cap), np.zeros(cap, np.int64), np.zeros(cap, np.int64),
+               np.zeros((cap, 2)), np.zeros((cap, 2)), np.zeros((cap, 2)), np.zeros(cap))
+        pieces = []
+        e0 = self.fs[L.F_ELOST]
+        self.fs[L.F_ELAPSED] = 0.0
+        remaining = duration
+        start = self.time
+        while True:
+            self.ic[L.I_LOG] = 0
+            status = loop.run(remaining, self.sp, self.rp, self.bp, self.pos, self.vel,
+                              self.ang, self.angv, self.tloc, self.cnt, self.cell,
+                              self.head, self.nxt, self.prv, self.geo, self.band_x0,
+                              self.fs, self.ic, self.ev_t, self.ev_j, self.ev_cnt,
+                              self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.m,
+                              self.lastc, self.burst, *buf)
+            if record:
+                k = int(self.ic[L.I_LOG])
+                piece = CollisionLog(*(a[:k].copy() for a in buf))
+                piece.time += start
+                pieces.append(piece)
+            if status == 0:
+                break
+            if status == 2:
+                self._raise_collapse(start)
+            # log full: continue from where the loop stopped (its clock is F_T)
+            remaining = duration - self.fs[L.F_ELAPSED]
+        self.time = start + duration
+        self.energy_lost += self.fs[L.F_ELOST] - e0
+        return CollisionLog.concatenate(pieces) if record else None
+
+    def _raise_collapse(self, start):
+        i, j = int(self.ic[L.I_COLLAPSE_I]), int(self.ic[L.I_COLLAPSE_J])
+        t = start + self.fs[L.F_T_COLLAPSE]
+        involved = np.flatnonzero(self.burst > self.integrator.collapse_count // 2)
+        involved = sorted(set(involved.tolist()) | {i, j})
+        raise InelasticCollapse(
+            f"inelastic collapse at t = {t:.10g}: bodies {involved[:20]} collided more "
+            f"than {self.integrator.collapse_count} times in a row, each within "
+            f"{self.fs[L.F_COLLAPSE_DT]:.3g} time units of the last (collision rate "
+            "diverging). Raise the restitution e, lower the area fraction, or run with a "
+            "contact-time model (Luding & McNamara's TC model) that makes such repeated "
+            "collisions elastic.", time=t, particles=involved,
+            collisions=int(self.burst[i]))
+
+    def state(self):
+        """A State copy at the current time (every body synchronised)."""
+        return State(self.pos.copy(), self.vel.copy(), self.ang.copy(), self.angv.copy(),
+                     self.geo[:2].copy(), self.time,
+                     float(self.fs[L.F_OFFSET]) % self.geo[0])

@@ -1,0 +1,614 @@
+"""The event-driven loop, written once and specialised per component types.
+
+This file is a template. ``granflow.integrators.codegen`` replaces the block between
+the ``SPECIALISATION`` markers with imports of one scene's kernels and its compile-time
+flags, writes the result to the kernel cache and imports it, so numba inlines the
+kernels and removes the branches a scene does not need (DESIGN section 3). Left as it
+is, the block below makes this file the disk / periodic / elastic / logging variant.
+
+Algorithm (DESIGN section 4; times are relative to the start of the current call and
+re-based, so they stay small):
+
+* Free flight, lazy updates: body i moved at its own clock ``tloc[i]``; its position at
+  t is pos + vel (t - tloc).
+* One event per body in a tournament tree keyed by min(ev_t, cr_t): ``ev_*`` is its best
+  pair-collision candidate (time, partner, partner's counter when predicted, image row
+  ky of the partner), ``cr_*`` its next cell crossing. A candidate whose partner's
+  counter moved is stale: the body is fully re-predicted.
+* Cells: ny horizontal bands of height h >= range, each cut into nx cells of width
+  w >= range (range = largest centre distance at contact). Under Lees-Edwards every band
+  moves with the mean flow at its centre height, u_b = shear_rate ((b + 1/2) h - ly/2),
+  so cell crossings are driven by the peculiar velocity only. Adjacent bands slide by
+  shear_rate h per unit time; neighbour cells in the band above and below are taken for
+  the whole drift until the next re-base (period w / (shear_rate h), drift <= one cell),
+  at which every body is re-predicted.
+* Stable rule for rounding-level overlaps is in the shape kernels; a predicted contact
+  that is found not approaching (g . n >= 0) exchanges no impulse.
+* Inelastic collapse: a body with more than ``collapse_count`` consecutive collisions
+  each less than ``collapse_dt`` after its previous one stops the loop (status 2).
+
+Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
+"""
+
+import math
+
+import numba as nb
+import numpy as np
+
+# --- SPECIALISATION BEGIN ---
+from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
+from granflow.shapes.disk import disk_contact as shape_contact
+from granflow.shapes.disk import disk_gap as shape_gap
+from granflow.rules.normal_restitution import normal_restitution_impulse as rule_impulse
+from granflow.boundaries.periodic import periodic_image as boundary_image
+
+SHEARED = False
+ROTATING = False
+DISSIPATIVE = False
+RECORD = True
+# --- SPECIALISATION END ---
+
+INF = math.inf
+
+# indices into the float scalars array ``fs``
+F_T = 0            # current time
+F_OFFSET = 1       # shear offset at t = 0 (not wrapped during a call)
+F_REBASE = 2       # next re-base time
+F_ELAPSED = 3      # time re-based away since the call started
+F_ELOST = 4        # energy lost in collisions during the call
+F_PERIOD = 5       # re-base period
+F_COLLAPSE_DT = 6  # collapse detection interval
+F_T_COLLAPSE = 7   # time at which collapse was detected (absolute in the call)
+# indices into the integer counters array ``ic``
+I_COLL = 0         # collisions with an impulse
+I_CROSS = 1        # cell crossings
+I_STALE = 2        # stale candidates re-predicted
+I_GRAZE = 3        # predicted contacts found not approaching (no impulse)
+I_LOG = 4          # entries in the collision log
+I_REBASE = 5       # re-bases
+I_COLLAPSE_N = 6   # collapse detection count threshold
+I_COLLAPSE_I = 7   # body that triggered the collapse
+I_COLLAPSE_J = 8   # its last partner
+I_EVENTS = 9       # events processed (all kinds)
+
+
+@nb.njit(cache=True, inline="always")
+def _key(ev_t, cr_t, i):
+    if i < 0:
+        return INF
+    a = ev_t[i]
+    b = cr_t[i]
+    return a if a < b else b
+
+
+@nb.njit(cache=True)
+def tree_update(tree, ev_t, cr_t, m, i):
+    """Re-establish the tournament tree above leaf i (O(log N))."""
+    k = (m + i) >> 1
+    while k >= 1:
+        left = tree[2 * k]
+        right = tree[2 * k + 1]
+        tree[k] = left if _key(ev_t, cr_t, left) <= _key(ev_t, cr_t, right) else right
+        k >>= 1
+
+
+@nb.njit(cache=True)
+def tree_build(tree, ev_t, cr_t, m, n):
+    """Build the tournament tree over n bodies (leaves m .. m + n - 1)."""
+    for i in range(m):
+        tree[m + i] = i if i < n else -1
+    for k in range(m - 1, 0, -1):
+        left = tree[2 * k]
+        right = tree[2 * k + 1]
+        tree[k] = left if _key(ev_t, cr_t, left) <= _key(ev_t, cr_t, right) else right
+
+
+@nb.njit(cache=True, inline="always")
+def band_frame(geo, band_x0, b, t):
+    """Lab-frame x of the left edge of cell 0 of band b at time t (not wrapped)."""
+    if SHEARED:
+        return band_x0[b] + geo[6] * ((b + 0.5) * geo[5] - 0.5 * geo[1]) * t
+    return 0.0
+
+
+@nb.njit(cache=True)
+def sync_body(i, t, pos, vel, ang, angv, tloc, geo):
+    """Move body i along its free flight to time t and wrap x into [0, lx)."""
+    dt = t - tloc[i]
+    x = pos[i, 0] + vel[i, 0] * dt
+    lx = geo[0]
+    if x >= lx or x < 0.0:
+        x -= lx * math.floor(x / lx)
+        if x >= lx:
+            x -= lx
+    pos[i, 0] = x
+    pos[i, 1] += vel[i, 1] * dt
+    if ROTATING:
+        ang[i] += angv[i] * dt
+    tloc[i] = t
+
+
+@nb.njit(cache=True)
+def cell_insert(i, c, head, nxt, prv, cell):
+    cell[i] = c
+    h = head[c]
+    nxt[i] = h
+    prv[i] = -1
+    if h >= 0:
+        prv[h] = i
+    head[c] = i
+
+
+@nb.njit(cache=True)
+def cell_remove(i, head, nxt, prv, cell):
+    p = prv[i]
+    q = nxt[i]
+    if p >= 0:
+        nxt[p] = q
+    else:
+        head[cell[i]] = q
+    if q >= 0:
+        prv[q] = p
+
+
+@nb.njit(cache=True)
+def x_cell_of(x, b, t, geo, band_x0):
+    """Index of the cell of band b containing lab x at time t."""
+    lx = geo[0]
+    nx = int(geo[2])
+    xi = x - band_frame(geo, band_x0, b, t)
+    xi -= lx * math.floor(xi / lx)
+    a = int(xi / geo[4])
+    if a >= nx:
+        a = nx - 1
+    if a < 0:
+        a = 0
+    return a
+
+
+@nb.njit(cache=True)
+def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
+    """Next time body i leaves its cell, and through which side (0 x+, 1 x-, 2 y+, 3 y-)."""
+    lx = geo[0]
+    nx = int(geo[2])
+    w = geo[4]
+    h = geo[5]
+    c = cell[i]
+    b = c // nx
+    a = c - b * nx
+    dt = t - tloc[i]
+    x = pos[i, 0] + vel[i, 0] * dt
+    y = pos[i, 1] + vel[i, 1] * dt
+    best = INF
+    kind = 0
+    vy = vel[i, 1]
+    if vy > 0.0:
+        best = ((b + 1) * h - y) / vy
+        kind = 2
+    elif vy < 0.0:
+        best = (b * h - y) / vy
+        kind = 3
+    vrel = vel[i, 0]
+    if SHEARED:
+        vrel -= geo[6] * ((b + 0.5) * h - 0.5 * geo[1])
+    if nx > 1:
+        delta = x - band_frame(geo, band_x0, b, t) - a * w
+        delta -= lx * math.floor(delta / lx + 0.5)
+        if vrel > 0.0:
+            tx = (w - delta) / vrel
+            if tx < best:
+                best = tx
+                kind = 0
+        elif vrel < 0.0:
+            tx = -delta / vrel
+            if tx < best:
+                best = tx
+                kind = 1
+    if best < 0.0:
+        best = 0.0
+    cr_t[i] = t + best
+    cr_kind[i] = kind
+
+
+@nb.njit(cache=True)
+def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
+                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky):
+    """Scan the neighbour cells of body i and keep its earliest collision candidate.
+
+    Starts from the current candidate ev_t[i] (set it to inf for a full re-prediction).
+    """
+    lx = geo[0]
+    ly = geo[1]
+    nx = int(geo[2])
+    ny = int(geo[3])
+    w = geo[4]
+    h = geo[5]
+    rng = geo[7]
+    gamma = geo[6]
+    c = cell[i]
+    b = c // nx
+    a = c - b * nx
+    dti = t - tloc[i]
+    xi = pos[i, 0] + vel[i, 0] * dti
+    yi = pos[i, 1] + vel[i, 1] * dti
+    thi = 0.0
+    wi = 0.0
+    if ROTATING:
+        thi = ang[i] + angv[i] * dti
+        wi = angv[i]
+    offset = fs[F_OFFSET]
+    if SHEARED:
+        offset += gamma * ly * t
+    best = ev_t[i]
+    for db in range(-1, 2):
+        bb = b + db
+        ky = 0
+        if bb < 0:
+            bb += ny
+            ky = -1
+        elif bb >= ny:
+            bb -= ny
+            ky = 1
+        c_lo = a - 1
+        c_hi = a + 1
+        if SHEARED and db != 0:
+            # frame of band b seen from image row ky of band bb, now and at the re-base
+            f0 = (band_frame(geo, band_x0, b, t) - band_frame(geo, band_x0, bb, t)
+                  - ky * offset) / w
+            rate = gamma * (((b + 0.5) * h) - ((bb + 0.5) * h) - ky * ly) / w
+            f1 = f0 + rate * (fs[F_REBASE] - t)
+            fmin = f0 if f0 < f1 else f1
+            fmax = f1 if f0 < f1 else f0
+            c_lo = int(math.floor(a - 2 + fmin)) + 1
+            c_hi = int(math.ceil(a + 2 + fmax)) - 1
+        ncell = c_hi - c_lo + 1
+        if ncell > nx:
+            ncell = nx
+        sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
+        for cc in range(c_lo, c_lo + ncell):
+            ca = cc % nx
+            j = head[bb * nx + ca]
+            while j >= 0:
+                if j != i or ky != 0:
+                    dtj = t - tloc[j]
+                    rx = xi - (pos[j, 0] + vel[j, 0] * dtj + sx)
+                    rx -= lx * math.floor(rx / lx + 0.5)
+                    ry = yi - (pos[j, 1] + vel[j, 1] * dtj + sy)
+                    vx = vel[i, 0] - vel[j, 0] - svx
+                    vy = vel[i, 1] - vel[j, 1]
+                    horizon = best - t
+                    # bounding circles: skip pairs that cannot come within range in time
+                    r2 = rx * rx + ry * ry
+                    rv = rx * vx + ry * vy
+                    ok = True
+                    if r2 > rng * rng:
+                        if rv >= 0.0:
+                            ok = False
+                        else:
+                            v2 = vx * vx + vy * vy
+                            disc = rv * rv - v2 * (r2 - rng * rng)
+                            if disc < 0.0:
+                                ok = False
+                            elif (r2 - rng * rng) / (-rv + math.sqrt(disc)) > horizon:
+                                ok = False
+                    if ok:
+                        thj = 0.0
+                        wj = 0.0
+                        if ROTATING:
+                            thj = ang[j] + angv[j] * dtj
+                            wj = angv[j]
+                        dt = shape_time_to_contact(sp, sp, rx, ry, vx, vy, thi, wi, thj,
+                                                   wj, horizon)
+                        if t + dt < best:
+                            best = t + dt
+                            ev_j[i] = j
+                            ev_cnt[i] = cnt[j]
+                            ev_ky[i] = ky
+                j = nxt[j]
+    ev_t[i] = best
+
+
+@nb.njit(cache=True)
+def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j, ev_ky,
+            lastc, burst, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
+    """Execute the predicted collision of body i with its candidate partner at time t.
+
+    Returns True if the collapse threshold was crossed.
+    """
+    j = ev_j[i]
+    ky = ev_ky[i]
+    lx = geo[0]
+    ly = geo[1]
+    sync_body(i, t, pos, vel, ang, angv, tloc, geo)
+    sync_body(j, t, pos, vel, ang, angv, tloc, geo)
+    offset = fs[F_OFFSET]
+    if SHEARED:
+        offset += geo[6] * ly * t
+    sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
+    rx = pos[i, 0] - pos[j, 0] - sx
+    rx -= lx * math.floor(rx / lx + 0.5)
+    ry = pos[i, 1] - pos[j, 1] - sy
+    thi = 0.0
+    thj = 0.0
+    if ROTATING:
+        thi = ang[i]
+        thj = ang[j]
+    nx, ny, cax, cay, cbx, cby = shape_contact(sp, sp, rx, ry, thi, thj)
+    gx = vel[i, 0] - vel[j, 0] - svx
+    gy = vel[i, 1] - vel[j, 1]
+    if ROTATING:
+        gx += -angv[i] * cay + angv[j] * cby
+        gy += angv[i] * cax - angv[j] * cbx
+    cnt[i] += 1
+    cnt[j] += 1
+    if gx * nx + gy * ny >= 0.0:
+        ic[I_GRAZE] += 1
+    else:
+        inv_m = 1.0 / sp[1]
+        inv_i = 1.0 / sp[2]
+        px, py = rule_impulse(rp, inv_m, inv_m, inv_i, inv_i, nx, ny, cax, cay, cbx, cby,
+                              gx, gy)
+        vel[i, 0] += px * inv_m
+        vel[i, 1] += py * inv_m
+        vel[j, 0] -= px * inv_m
+        vel[j, 1] -= py * inv_m
+        ta = cax * py - cay * px
+        tb = cbx * py - cby * px
+        if ROTATING:
+            angv[i] += ta * inv_i
+            angv[j] -= tb * inv_i
+        elost = 0.0
+        if DISSIPATIVE:
+            elost = -(px * gx + py * gy + 0.5 * ((px * px + py * py) * 2.0 * inv_m
+                                                 + (ta * ta + tb * tb) * inv_i))
+            fs[F_ELOST] += elost
+        ic[I_COLL] += 1
+        if RECORD:
+            k = ic[I_LOG]
+            log_t[k] = fs[F_ELAPSED] + t
+            log_i[k] = i
+            log_j[k] = j
+            log_p[k, 0] = px
+            log_p[k, 1] = py
+            log_r[k, 0] = rx
+            log_r[k, 1] = ry
+            log_c[k, 0] = cax
+            log_c[k, 1] = cay
+            log_e[k] = elost
+            ic[I_LOG] = k + 1
+    collapsed = False
+    for b in (i, j):
+        if t - lastc[b] < fs[F_COLLAPSE_DT]:
+            burst[b] += 1
+            if burst[b] > ic[I_COLLAPSE_N]:
+                collapsed = True
+        else:
+            burst[b] = 0
+        lastc[b] = t
+    if collapsed:
+        ic[I_COLLAPSE_I] = i
+        ic[I_COLLAPSE_J] = j
+        fs[F_T_COLLAPSE] = fs[F_ELAPSED] + t
+    return collapsed
+
+
+@nb.njit(cache=True)
+def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo, band_x0, fs,
+          ev_t, cr_kind):
+    """Move body i into the neighbouring cell through the side it is crossing.
+
+    Crossing the top or bottom of the box applies the boundary's wrap (x shifted by
+    the shear offset, v_x by the image velocity); the body's counter then moves, so
+    candidates that saw it through the old image row become stale.
+    """
+    lx = geo[0]
+    ly = geo[1]
+    nx = int(geo[2])
+    ny = int(geo[3])
+    sync_body(i, t, pos, vel, ang, angv, tloc, geo)
+    c = cell[i]
+    b = c // nx
+    a = c - b * nx
+    kind = cr_kind[i]
+    cell_remove(i, head, nxt, prv, cell)
+    if kind == 0:
+        a = a + 1 if a + 1 < nx else 0
+    elif kind == 1:
+        a = a - 1 if a > 0 else nx - 1
+    else:
+        b += 1 if kind == 2 else -1
+        ky = 0
+        if b >= ny:
+            b = 0
+            ky = 1
+        elif b < 0:
+            b = ny - 1
+            ky = -1
+        if ky != 0:
+            pos[i, 1] -= ky * ly
+            if SHEARED:
+                offset = fs[F_OFFSET] + geo[6] * ly * t
+                x = pos[i, 0] - ky * offset
+                x -= lx * math.floor(x / lx)
+                if x >= lx:
+                    x -= lx
+                pos[i, 0] = x
+                vel[i, 0] -= ky * geo[6] * ly
+            cnt[i] += 1
+            ev_t[i] = INF
+        if SHEARED:
+            a = x_cell_of(pos[i, 0], b, t, geo, band_x0)
+    cell_insert(i, b * nx + a, head, nxt, prv, cell)
+
+
+@nb.njit(cache=True)
+def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0,
+                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m):
+    """Full prediction for every body, then rebuild the tree."""
+    n = len(tloc)
+    for i in range(n):
+        ev_t[i] = INF
+    for i in range(n):
+        predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
+        predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
+                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+    tree_build(tree, ev_t, cr_t, m, n)
+
+
+@nb.njit(cache=True)
+def assign_cells(pos, cell, head, nxt, prv, geo, band_x0):
+    """Put every body (positions at t = 0, y in [0, ly)) into its cell."""
+    nx = int(geo[2])
+    ny = int(geo[3])
+    h = geo[5]
+    for c in range(len(head)):
+        head[c] = -1
+    for i in range(len(cell)):
+        b = int(pos[i, 1] / h)
+        if b >= ny:
+            b = ny - 1
+        if b < 0:
+            b = 0
+        a = x_cell_of(pos[i, 0], b, 0.0, geo, band_x0)
+        cell_insert(i, b * nx + a, head, nxt, prv, cell)
+
+
+@nb.njit(cache=True)
+def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, out):
+    """Pairs (i < j, any image) whose signed gap is below -tol, at t = 0.
+
+    Writes up to len(out) pairs into out and returns how many there are in all.
+    """
+    lx = geo[0]
+    ly = geo[1]
+    nx = int(geo[2])
+    ny = int(geo[3])
+    w = geo[4]
+    count = 0
+    for i in range(len(cell)):
+        b = cell[i] // nx
+        a = cell[i] - b * nx
+        for db in range(-1, 2):
+            bb = b + db
+            ky = 0
+            if bb < 0:
+                bb += ny
+                ky = -1
+            elif bb >= ny:
+                bb -= ny
+                ky = 1
+            c_lo = a - 1
+            c_hi = a + 1
+            if SHEARED and db != 0:
+                f0 = (band_frame(geo, band_x0, b, 0.0) - band_frame(geo, band_x0, bb, 0.0)
+                      - ky * fs[F_OFFSET]) / w
+                c_lo = int(math.floor(a - 2 + f0)) + 1
+                c_hi = int(math.ceil(a + 2 + f0)) - 1
+            ncell = c_hi - c_lo + 1
+            if ncell > nx:
+                ncell = nx
+            sx, sy, svx = boundary_image(bp, lx, ly, fs[F_OFFSET], ky)
+            for cc in range(c_lo, c_lo + ncell):
+                j = head[bb * nx + (cc % nx)]
+                while j >= 0:
+                    if j > i:
+                        rx = pos[i, 0] - pos[j, 0] - sx
+                        rx -= lx * math.floor(rx / lx + 0.5)
+                        ry = pos[i, 1] - pos[j, 1] - sy
+                        if shape_gap(sp, sp, rx, ry, ang[i], ang[j]) < -tol:
+                            if count < len(out):
+                                out[count, 0] = i
+                                out[count, 1] = j
+                            count += 1
+                    j = nxt[j]
+    return count
+
+
+@nb.njit(cache=True)
+def rebase(t0, repredict, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
+           band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc):
+    """Move every body to t0 and make t0 the new zero of time (precision for long runs).
+
+    The band frames and the shear offset advance to t0; with ``repredict`` every body
+    is re-predicted (needed under shear, where neighbour windows cover one period).
+    A uniform shift of every key leaves the tournament tree valid.
+    """
+    n = len(tloc)
+    lx = geo[0]
+    for i in range(n):
+        sync_body(i, t0, pos, vel, ang, angv, tloc, geo)
+        tloc[i] = 0.0
+        ev_t[i] -= t0
+        cr_t[i] -= t0
+        lastc[i] -= t0
+    if SHEARED:
+        for b in range(len(band_x0)):
+            x0 = band_frame(geo, band_x0, b, t0)
+            band_x0[b] = x0 - lx * math.floor(x0 / lx)
+        off = fs[F_OFFSET] + geo[6] * geo[1] * t0
+        fs[F_OFFSET] = off - lx * math.floor(off / lx)
+    fs[F_ELAPSED] += t0
+    fs[F_REBASE] -= t0
+    if repredict:
+        predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
+                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m)
+
+
+@nb.njit(cache=True)
+def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo,
+        band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc, burst,
+        log_t, log_i, log_j, log_p, log_r, log_c, log_e):
+    """Process events until t_stop (then every body is synchronised and time re-based to
+    t_stop), until the collision log is full, or until collapse. Returns the status."""
+    log_cap = len(log_t)
+    while True:
+        if RECORD and ic[I_LOG] >= log_cap:
+            return 1
+        i = tree[1]
+        te = _key(ev_t, cr_t, i)
+        t_rb = fs[F_REBASE]
+        if t_rb < te and t_rb < t_stop:
+            rebase(t_rb, SHEARED, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
+                   nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree,
+                   m, lastc)
+            t_stop -= t_rb
+            fs[F_REBASE] = fs[F_PERIOD]
+            ic[I_REBASE] += 1
+            continue
+        if te > t_stop:
+            break
+        fs[F_T] = te
+        ic[I_EVENTS] += 1
+        if cr_t[i] <= ev_t[i]:
+            ic[I_CROSS] += 1
+            cross(i, te, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo,
+                  band_x0, fs, ev_t, cr_kind)
+            predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
+            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+            tree_update(tree, ev_t, cr_t, m, i)
+            continue
+        j = ev_j[i]
+        if cnt[j] != ev_cnt[i]:
+            ic[I_STALE] += 1
+            ev_t[i] = INF
+            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+            tree_update(tree, ev_t, cr_t, m, i)
+            continue
+        collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
+                            ic, ev_j, ev_ky, lastc, burst, log_t, log_i, log_j, log_p,
+                            log_r, log_c, log_e)
+        for b in (i, j):
+            ev_t[b] = INF
+            predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
+        for b in (i, j):
+            predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+            tree_update(tree, ev_t, cr_t, m, b)
+        if collapsed:
+            return 2
+    rebase(t_stop, False, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
+           band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc)
+    fs[F_T] = 0.0
+    return 0

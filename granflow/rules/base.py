@@ -1,0 +1,53 @@
+"""The abstract ``CollisionRule``: the impulse exchanged at a contact.
+
+Kernel contract: ``rule.kernels()`` returns ``RuleKernels(impulse)`` with the
+module-level ``numba.njit`` function
+
+``impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy)
+-> (px, py)``
+
+``rp`` = ``rule.params()``; inverse masses and moments of inertia of bodies a and b;
+``n`` the unit normal from b into a; ``ca``, ``cb`` the contact point relative to each
+centre of mass; ``g`` the relative velocity of the contact points, (v_a + w_a x ca) -
+(v_b + w_b x cb), before the collision. It returns the impulse P on a (-P acts on b),
+applied at the contact point: v_a += P / m_a, w_a += (ca x P) / I_a, and the same with
+-P for b. It is called only for approaching pairs (g . n < 0). Linear momentum and
+angular momentum about any fixed point are then conserved by construction; the kinetic
+energy change is dE = P . g + 1/2 (|P|^2 / m_a + |P|^2 / m_b + (ca x P)^2 / I_a +
+(cb x P)^2 / I_b), which the engine records (as ``energy_lost = -dE``).
+
+``rule.dissipative`` says whether the rule can lose energy (the engine compiles energy
+bookkeeping only then).
+"""
+
+import abc
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+
+class RuleKernels(NamedTuple):
+    """The compiled function of a collision rule (see the module docstring)."""
+
+    impulse: Callable
+
+
+class CollisionRule(abc.ABC):
+    """The law of impact at a contact. Subclasses are attrs classes."""
+
+    @property
+    @abc.abstractmethod
+    def dissipative(self) -> bool:
+        """True if a collision can lose kinetic energy."""
+
+    @abc.abstractmethod
+    def params(self) -> np.ndarray:
+        """The flat float64 parameter array handed to the kernel."""
+
+    @abc.abstractmethod
+    def kernels(self) -> RuleKernels:
+        """The compiled impulse of this rule type."""
+
+    @abc.abstractmethod
+    def to_dict(self) -> dict:
+        """A JSON-able description (``granflow.rules.from_dict`` rebuilds it)."""

@@ -1,0 +1,89 @@
+"""The abstract ``Shape``: geometry and inertia of one rigid hard body in 2D.
+
+Kernel contract (DESIGN section 3). ``shape.kernels()`` returns a ``ShapeKernels``
+named tuple of module-level ``numba.njit`` functions; the event loop captures them as
+compile-time constants, so they must be importable by ``module.name`` (the loop's
+generated source imports them; see ``granflow.integrators.codegen``). Parameters
+travel as the flat float64 array ``shape.params()``; ``pa`` and ``pb`` below are the
+arrays of bodies a and b. All relative quantities are "a minus b":
+``rx, ry`` = position_a - position_b (centres of mass, one image chosen by the
+caller), ``vx, vy`` = velocity_a - velocity_b. Angles in radians, counter-clockwise
+positive; a body-frame point o sits at position + R(angle) o.
+
+``time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max) -> float``
+    Earliest t in [0, t_max] at which the bodies, moving freely
+    (r(t) = r + v t, theta(t) = theta + omega t), first touch; ``inf`` if they do not.
+    ``0.0`` if they overlap now and approach; overlapping and receding is not a contact
+    (the stable rule of Bannerman et al. 2014). Must never step over a root.
+``contact(pa, pb, rx, ry, tha, thb) -> (nx, ny, cax, cay, cbx, cby)``
+    At (or within rounding of) contact: the unit normal n pointing from b into a, and
+    the contact point relative to a's and to b's centre of mass.
+``gap(pa, pb, rx, ry, tha, thb) -> float``
+    Signed surface separation (length): > 0 apart, 0 touching, < 0 overlapping. Used
+    by overlap checks; its magnitude is exact for disks and disk unions.
+
+A shape whose bodies never change how they touch when they spin (a disk) sets the
+class attribute ``rotating = False`` and the engine compiles no rotation.
+"""
+
+import abc
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+
+class ShapeKernels(NamedTuple):
+    """The compiled functions of a shape (see the module docstring for signatures)."""
+
+    time_to_contact: Callable
+    contact: Callable
+    gap: Callable
+
+
+class Shape(abc.ABC):
+    """Geometry and inertia of one rigid hard body.
+
+    Subclasses are attrs classes that validate their parameters in the constructor and
+    provide ``area``, ``mass``, ``moment_of_inertia`` (about the centre of mass, mass x
+    length^2), ``bounding_radius`` (the largest distance from the centre of mass to a
+    point of the body), ``params()``, ``kernels()``, ``to_dict()`` and ``disks()``
+    (body-frame centres and diameters of the disks that draw it).
+    """
+
+    rotating = True
+
+    @property
+    @abc.abstractmethod
+    def area(self) -> float:
+        """Exact area of the body (length^2)."""
+
+    @property
+    @abc.abstractmethod
+    def mass(self) -> float:
+        """Mass of the body."""
+
+    @property
+    @abc.abstractmethod
+    def moment_of_inertia(self) -> float:
+        """Moment of inertia about the centre of mass (mass x length^2)."""
+
+    @property
+    @abc.abstractmethod
+    def bounding_radius(self) -> float:
+        """Largest distance from the centre of mass to a point of the body."""
+
+    @abc.abstractmethod
+    def params(self) -> np.ndarray:
+        """The flat float64 parameter array handed to the kernels."""
+
+    @abc.abstractmethod
+    def kernels(self) -> ShapeKernels:
+        """The compiled kernels of this shape type."""
+
+    @abc.abstractmethod
+    def to_dict(self) -> dict:
+        """A JSON-able description from which ``granflow.shapes.from_dict`` rebuilds it."""
+
+    @abc.abstractmethod
+    def disks(self):
+        """(centres (k, 2), diameters (k,)) in the body frame, for drawing."""

@@ -1,0 +1,70 @@
+"""``State``: the arrays of a system of N rigid bodies in a 2D box.
+
+Units: disk diameter D = 1, mass m = 1, time in units of the inverse shear rate (or of
+D sqrt(m / T) without shear). Velocities are lab-frame (they include the shear flow).
+Angles in radians, counter-clockwise positive.
+"""
+
+import attrs
+import numpy as np
+
+from .errors import ParameterError
+
+
+def _array():
+    return attrs.field(converter=lambda value: np.array(value, dtype=np.float64))
+
+
+@attrs.define(eq=False)
+class State:
+    """A plain container; edit its arrays freely, ``Simulation`` copies and validates.
+
+    positions (n, 2), velocities (n, 2), angles (n,), angular_velocities (n,),
+    box (2,) = (lx, ly), time (float), shear_offset (float, in [0, lx); 0 if periodic).
+    """
+
+    positions: np.ndarray = _array()
+    velocities: np.ndarray = _array()
+    angles: np.ndarray = _array()
+    angular_velocities: np.ndarray = _array()
+    box: np.ndarray = _array()
+    time: float = attrs.field(default=0.0, converter=float)
+    shear_offset: float = attrs.field(default=0.0, converter=float)
+
+    @property
+    def n(self):
+        """Number of bodies."""
+        return len(self.positions)
+
+    def copy(self):
+        """A deep copy."""
+        return State(self.positions.copy(), self.velocities.copy(), self.angles.copy(),
+                     self.angular_velocities.copy(), self.box.copy(), self.time,
+                     self.shear_offset)
+
+    def validate(self):
+        """Raise ParameterError unless shapes agree and every number is finite."""
+        n = len(self.positions)
+        expect = {"positions": (n, 2), "velocities": (n, 2), "angles": (n,),
+                  "angular_velocities": (n,), "box": (2,)}
+        for name, shape in expect.items():
+            arr = getattr(self, name)
+            if arr.shape != shape:
+                raise ParameterError(
+                    f"State.{name} has shape {arr.shape}, expected {shape} for n = {n} bodies")
+            if not np.all(np.isfinite(arr)):
+                bad = np.argwhere(~np.isfinite(arr))[:5].tolist()
+                raise ParameterError(f"State.{name} has non-finite entries at {bad}")
+        if n < 2:
+            raise ParameterError(f"a state needs at least 2 bodies, got n = {n}")
+        if np.any(self.box <= 0):
+            raise ParameterError(f"box sides must be > 0, got {self.box.tolist()}")
+        for name in ("time", "shear_offset"):
+            if not np.isfinite(getattr(self, name)):
+                raise ParameterError(f"State.{name} must be finite")
+
+    def kinetic_energy(self, shape):
+        """(translational, rotational) kinetic energy summed over bodies (lab frame)."""
+        trans = 0.5 * shape.mass * float(np.sum(self.velocities ** 2))
+        rot = 0.5 * shape.moment_of_inertia * float(np.sum(self.angular_velocities ** 2))
+        return trans, rot

@@ -1,0 +1,33 @@
+"""``find_overlaps``: every overlapping pair of a state, images included."""
+
+import numpy as np
+
+from ..integrators.event_driven import (_wrap_into_box, cell_geometry, loop_for,
+                                        overlapping_pairs)
+
+
+def find_overlaps(scene, state, tol=None):
+    """Sorted list of (i, j), i < j, of bodies overlapping by more than ``tol`` (length;
+    default 1e-9 x the interaction range, 2 bounding radii), through any image.
+
+    Uses the engine's cell lists and the shape's ``gap`` kernel, so it is O(N).
+    """
+    state = state.copy()
+    state.validate()
+    boundary = scene.boundary
+    state.shear_offset = state.shear_offset % state.box[0] if boundary.sheared else 0.0
+    _wrap_into_box(state, boundary)
+    geo = cell_geometry(scene.shape, boundary, state.box)
+    n, nx, ny = state.n, int(geo[2]), int(geo[3])
+    cell = np.zeros(n, np.int64)
+    head = np.full(nx * ny, -1, np.int64)
+    nxt = np.full(n, -1, np.int64)
+    prv = np.full(n, -1, np.int64)
+    band_x0 = np.zeros(ny)
+    fs = np.zeros(8)
+    fs[1] = state.shear_offset
+    loop = loop_for(scene, record=False)
+    loop.assign_cells(state.positions, cell, head, nxt, prv, geo, band_x0)
+    return overlapping_pairs(loop, scene.shape.params(), boundary.params(),
+                             state.positions, state.angles, cell, head, nxt, geo, band_x0,
+                             fs, tol)
