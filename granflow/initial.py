@@ -23,7 +23,7 @@ import numpy as np
 
 from ._validate import finite, non_negative
 from .boundaries import Periodic
-from .contact import Body, gap
+from .contact import pair_functions
 from .errors import ParameterError
 from .rules import NormalRestitution
 from .scene import Scene
@@ -35,21 +35,19 @@ MIN_GAP = 1e-6  # lattice bodies are at least this far apart (length)
 def _lattice_gap(shape, px, py, offset):
     """Smallest gap between an aligned body and its lattice neighbours (both row parities)."""
     reach = 2.0 * shape.bounding_radius
-    worst = math.inf
-    origin = Body([0.0, 0.0], [0.0, 0.0])
     nr = int(math.ceil(reach / py)) + 1
-    for parity in (0, 1):
-        for dr in range(-nr, nr + 1):
-            shift = offset * (((parity + dr) % 2) - parity)
-            ncx = int(math.ceil(reach / px)) + 1
-            for dc in range(-ncx, ncx + 1):
-                if dr == 0 and dc == 0:
-                    continue
-                x, y = dc * px + shift, dr * py
-                if math.hypot(x, y) > reach + 1e-12:
-                    continue
-                worst = min(worst, gap(shape, origin, shape, Body([x, y], [0.0, 0.0])))
-    return worst
+    nc = int(math.ceil(reach / px)) + 1
+    dr, dc, parity = np.meshgrid(np.arange(-nr, nr + 1), np.arange(-nc, nc + 1), [0, 1],
+                                 indexing="ij")
+    x = dc * px + offset * (((parity + dr) % 2) - parity)
+    y = dr * py * np.ones_like(x)
+    near = (np.hypot(x, y) <= reach + 1e-12) & ~((dr == 0) & (dc == 0))
+    if not np.any(near):
+        return math.inf
+    p = shape.params()
+    gaps = pair_functions(shape).gaps_to(p, p, x[near].astype(float), y[near].astype(float),
+                                         0.0, np.zeros(int(near.sum())))
+    return float(gaps.min())
 
 
 def _lattice(shape, n, side):

@@ -24,27 +24,62 @@ from .disk_union import union_moments
 HEADER = 4  # k, mass, inertia, bounding radius
 
 
+@nb.njit(inline="always")
+def _disk_pair(pa, pb, k):
+    """Offsets (ax, ay, bx, by) and contact distance sigma of disk pair k = p * kb + q."""
+    kb = int(pb[0])
+    p = k // kb
+    q = k - p * kb
+    return (pa[HEADER + 3 * p], pa[HEADER + 3 * p + 1], pb[HEADER + 3 * q],
+            pb[HEADER + 3 * q + 1],
+            0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2]))
+
+
 @nb.njit
 def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
-    """Earliest contact time of two rigid disk unions (Shape kernel contract)."""
-    best = t_max
-    found = False
-    ka = int(pa[0])
-    kb = int(pb[0])
-    for p in range(ka):
-        ax = pa[HEADER + 3 * p]
-        ay = pa[HEADER + 3 * p + 1]
-        ra = 0.5 * pa[HEADER + 3 * p + 2]
-        for q in range(kb):
-            bx = pb[HEADER + 3 * q]
-            by = pb[HEADER + 3 * q + 1]
-            sigma = ra + 0.5 * pb[HEADER + 3 * q + 2]
-            t = pair_time_to_contact(rx, ry, vx, vy, ax, ay, tha, wa, bx, by, thb, wb,
-                                     sigma, best)
-            if t <= best:
-                best = t
-                found = True
-    return best if found else math.inf
+    """Earliest contact time of two rigid disk unions (Shape kernel contract).
+
+    The disk pair closest now is searched first; every other pair is skipped when its
+    current gap g cannot close before the best time so far (|dg/dt| <= |v| +
+    |wa| |a| + |wb| |b|), else searched only up to that time.
+    """
+    npairs = int(pa[0]) * int(pb[0])
+    ca, sa = math.cos(tha), math.sin(tha)
+    cb, sb = math.cos(thb), math.sin(thb)
+    speed = math.sqrt(vx * vx + vy * vy)
+    first = 0
+    g_first = math.inf
+    for k in range(npairs):
+        g = _gap_now(pa, pb, k, rx, ry, ca, sa, cb, sb)
+        if g < g_first:
+            g_first = g
+            first = k
+    ax, ay, bx, by, sigma = _disk_pair(pa, pb, first)
+    best = pair_time_to_contact(rx, ry, vx, vy, ax, ay, tha, wa, bx, by, thb, wb, sigma,
+                                t_max)
+    for k in range(npairs):
+        if k == first:
+            continue
+        limit = best if best < t_max else t_max
+        ax, ay, bx, by, sigma = _disk_pair(pa, pb, k)
+        bound = speed + abs(wa) * math.sqrt(ax * ax + ay * ay) + abs(wb) * math.sqrt(
+            bx * bx + by * by)
+        if _gap_now(pa, pb, k, rx, ry, ca, sa, cb, sb) > bound * limit:
+            continue
+        t = pair_time_to_contact(rx, ry, vx, vy, ax, ay, tha, wa, bx, by, thb, wb, sigma,
+                                 limit)
+        if t < best:
+            best = t
+    return best
+
+
+@nb.njit(inline="always")
+def _gap_now(pa, pb, k, rx, ry, ca, sa, cb, sb):
+    """Current gap of disk pair k, given cos and sin of both bodies' angles."""
+    ax, ay, bx, by, sigma = _disk_pair(pa, pb, k)
+    dx = rx + ca * ax - sa * ay - (cb * bx - sb * by)
+    dy = ry + sa * ax + ca * ay - (sb * bx + cb * by)
+    return math.sqrt(dx * dx + dy * dy) - sigma
 
 
 @nb.njit
