@@ -6,8 +6,9 @@ functions, ``shapes/pair_functions.py``), replaces its SPECIALISATION block with
 imports of the scene's kernels (``from <module> import <kernel> as shape_gap`` ...) and
 compile-time flags (SHEARED, ROTATING, DISSIPATIVE, RECORD), and writes the result to
 ``$GRANFLOW_CACHE_DIR`` (default ``$XDG_CACHE_HOME/granflow`` or ``~/.cache/granflow``)
-under a name that hashes the generated text, the source of every granflow module and
-of every module a kernel comes from, and the numba version. The file is written once
+under a name that hashes the generated text, the source of granflow's kernel-bearing
+subpackages (shapes, rules, boundaries, integrators) and of every module a kernel
+comes from, and the numba version. The file is written once
 (atomically) and never rewritten, so numba's on-disk cache next to it stays valid
 across processes: a new process pays only the cache load, and any change of any
 source gives a new name (numba alone would not notice a change in a kernel's callee).
@@ -64,12 +65,18 @@ def _import_line(kernel, alias):
     return f"from {module} import {name} as {alias}\n", inspect.getsourcefile(func)
 
 
+# the compiled code depends only on these parts of granflow (kernels and templates)
+_COMPILED_SOURCES = ("codegen.py", "shapes", "rules", "boundaries", "integrators")
+
+
 @functools.lru_cache(maxsize=1)
 def _package_digest():
     digest = hashlib.sha256()
-    for source in sorted(_PACKAGE.rglob("*.py")):
-        digest.update(str(source.relative_to(_PACKAGE)).encode())
-        digest.update(source.read_bytes())
+    for part in _COMPILED_SOURCES:
+        path = _PACKAGE / part
+        for source in sorted(path.rglob("*.py")) if path.is_dir() else [path]:
+            digest.update(str(source.relative_to(_PACKAGE)).encode())
+            digest.update(source.read_bytes())
     return digest.hexdigest()
 
 

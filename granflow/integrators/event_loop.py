@@ -49,6 +49,9 @@ RECORD = True
 # --- SPECIALISATION END ---
 
 INF = math.inf
+SCAN_ALL = 0
+SCAN_RIGHT = 1
+SCAN_LEFT = 2
 
 # indices into the float scalars array ``fs``
 F_T = 0            # current time
@@ -212,10 +215,14 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
 
 @nb.njit(cache=True)
 def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
-                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky):
+                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns):
     """Scan the neighbour cells of body i and keep its earliest collision candidate.
 
     Starts from the current candidate ev_t[i] (set it to inf for a full re-prediction).
+    ``columns``: SCAN_ALL, or after a crossing in x only the column that has just come
+    into reach (SCAN_RIGHT after x+, SCAN_LEFT after x-). That suffices: the window
+    searched in a sliding band only shrinks as time goes on (it ends at the re-base),
+    so the cells scanned before the crossing still cover the rest of the stencil.
     """
     lx = geo[0]
     ly = geo[1]
@@ -261,6 +268,10 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
             fmax = f1 if f0 < f1 else f0
             c_lo = int(math.floor(a - 2 + fmin)) + 1
             c_hi = int(math.ceil(a + 2 + fmax)) - 1
+        if columns == SCAN_RIGHT:
+            c_lo = c_hi
+        elif columns == SCAN_LEFT:
+            c_hi = c_lo
         ncell = c_hi - c_lo + 1
         if ncell > nx:
             ncell = nx
@@ -278,10 +289,11 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                     vy = vel[i, 1] - vel[j, 1]
                     horizon = best - t
                     # bounding circles: skip pairs that cannot come within range in time
+                    # (for non-rotating shapes the kernel is this test itself)
                     r2 = rx * rx + ry * ry
                     rv = rx * vx + ry * vy
                     ok = True
-                    if r2 > rng * rng:
+                    if ROTATING and r2 > rng * rng:
                         if rv >= 0.0:
                             ok = False
                         else:
@@ -451,7 +463,7 @@ def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
     for i in range(n):
         predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
-                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
     tree_build(tree, ev_t, cr_t, m, n)
 
 
@@ -525,13 +537,14 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
 
 
 @nb.njit(cache=True)
-def rebase(t0, repredict, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-           band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc):
+def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0, fs,
+           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc):
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
-    The band frames and the shear offset advance to t0; with ``repredict`` every body
-    is re-predicted (needed under shear, where neighbour windows cover one period).
-    A uniform shift of every key leaves the tournament tree valid.
+    The band frames and the shear offset advance to t0. If the re-base period ends at
+    t0, the next one starts and, under shear, every body is re-predicted (the cells
+    searched in sliding bands cover one period). A uniform shift of every key leaves
+    the tournament tree valid.
     """
     n = len(tloc)
     lx = geo[0]
@@ -549,9 +562,11 @@ def rebase(t0, repredict, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nx
         fs[F_OFFSET] = off - lx * math.floor(off / lx)
     fs[F_ELAPSED] += t0
     fs[F_REBASE] -= t0
-    if repredict:
-        predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m)
+    if fs[F_REBASE] <= 0.0:
+        fs[F_REBASE] = fs[F_PERIOD]
+        if SHEARED:
+            predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
+                        band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m)
 
 
 @nb.njit(cache=True)
@@ -568,11 +583,9 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         te = _key(ev_t, cr_t, i)
         t_rb = fs[F_REBASE]
         if t_rb < te and t_rb < t_stop:
-            rebase(t_rb, SHEARED, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                   nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree,
-                   m, lastc)
+            rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
+                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc)
             t_stop -= t_rb
-            fs[F_REBASE] = fs[F_PERIOD]
             ic[I_REBASE] += 1
             continue
         if te > t_stop:
@@ -581,11 +594,13 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         ic[I_EVENTS] += 1
         if cr_t[i] <= ev_t[i]:
             ic[I_CROSS] += 1
+            kind = cr_kind[i]
             cross(i, te, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo,
                   band_x0, fs, ev_t, cr_kind)
+            columns = SCAN_RIGHT if kind == 0 else (SCAN_LEFT if kind == 1 else SCAN_ALL)
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns)
             tree_update(tree, ev_t, cr_t, m, i)
             continue
         j = ev_j[i]
@@ -593,7 +608,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             ic[I_STALE] += 1
             ev_t[i] = INF
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
             tree_update(tree, ev_t, cr_t, m, i)
             continue
         collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
@@ -604,11 +619,11 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         for b in (i, j):
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky)
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
             tree_update(tree, ev_t, cr_t, m, b)
         if collapsed:
             return 2
-    rebase(t_stop, False, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-           band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc)
+    rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0,
+           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc)
     fs[F_T] = 0.0
     return 0
