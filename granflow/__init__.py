@@ -16,7 +16,7 @@ from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
 from .state import State
-from . import testing
+from . import observables, statistics, testing
 
 __version__ = "0.1.0"
 
@@ -24,5 +24,6 @@ __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
     "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Scene", "Shape",
-    "Simulation", "State", "initial_state", "testing", "time_to_contact",
+    "Simulation", "State", "initial_state", "observables", "statistics", "testing",
+    "time_to_contact",
 ]

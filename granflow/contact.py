@@ -88,6 +88,8 @@ def contact_geometry(shape_a, body_a, shape_b, body_b):
     """(normal from b into a, contact point relative to a, relative to b) at contact."""
     k = _kernels(shape_a, shape_b)
     r = body_a.position - body_b.position
-    nx, ny, cax, cay, cbx, cby = k.contact(shape_a.params(), shape_b.params(), r[0], r[1],
-                                           body_a.angle, body_b.angle)
+    v = body_a.velocity - body_b.velocity
+    nx, ny, cax, cay, cbx, cby = k.contact(
+        shape_a.params(), shape_b.params(), r[0], r[1], v[0], v[1], body_a.angle,
+        body_a.angular_velocity, body_b.angle, body_b.angular_velocity)
     return np.array([nx, ny]), np.array([cax, cay]), np.array([cbx, cby])

@@ -20,12 +20,15 @@ class InelasticCollapse(GranflowError, RuntimeError):
     """The collision rate diverged: a few bodies collide ever faster at one instant.
 
     Attributes: ``time`` (simulation time at which it was detected), ``particles``
-    (indices of the bodies involved) and ``collisions`` (how many collisions those
-    bodies had within the vanishing interval).
+    (indices of the bodies involved), ``collisions`` (how many collisions those
+    bodies had within the vanishing interval) and ``log`` (the CollisionLog of the
+    interrupted ``advance`` call up to the collapse, or None if it was not recorded).
+    The simulation's state stays as it was at the collapse.
     """
 
-    def __init__(self, message, time=float("nan"), particles=(), collisions=0):
+    def __init__(self, message, time=float("nan"), particles=(), collisions=0, log=None):
         super().__init__(message)
+        self.log = log
         self.time = time
         self.particles = tuple(int(p) for p in particles)
         self.collisions = int(collisions)

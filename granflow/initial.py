@@ -33,7 +33,8 @@ MIN_GAP = 1e-6  # lattice bodies are at least this far apart (length)
 
 
 def _lattice_gap(shape, px, py, offset):
-    """Smallest gap between an aligned body and its lattice neighbours (both row parities)."""
+    """Smallest gap between an aligned body and its lattice neighbours (both row parities),
+    over all neighbours up to one row and column beyond contact range."""
     reach = 2.0 * shape.bounding_radius
     nr = int(math.ceil(reach / py)) + 1
     nc = int(math.ceil(reach / px)) + 1
@@ -41,9 +42,7 @@ def _lattice_gap(shape, px, py, offset):
                                  indexing="ij")
     x = dc * px + offset * (((parity + dr) % 2) - parity)
     y = dr * py * np.ones_like(x)
-    near = (np.hypot(x, y) <= reach + 1e-12) & ~((dr == 0) & (dc == 0))
-    if not np.any(near):
-        return math.inf
+    near = ~((dr == 0) & (dc == 0))  # every neighbour in the block, in reach or not
     p = shape.params()
     gaps = pair_functions(shape).gaps_to(p, p, x[near].astype(float), y[near].astype(float),
                                          0.0, np.zeros(int(near.sum())))

@@ -44,7 +44,7 @@ class EventDriven(Integrator):
     before they are handed to Python.
     """
 
-    collapse_count: int = attrs.field(default=1000, converter=int)
+    collapse_count: int = attrs.field(default=100, converter=int)
     collapse_time: float = attrs.field(default=1e-10, converter=lambda x: positive(
         "collapse_time", x))
     log_capacity: int = attrs.field(default=1 << 16, converter=int)
@@ -230,17 +230,18 @@ class EventDrivenEngine:
             if status == 0:
                 break
             if status == 2:
-                self._raise_collapse(start)
+                self._raise_collapse(start, CollisionLog.concatenate(pieces)
+                                     if record else None)
             # log full: continue from where the loop stopped (its clock is F_T)
             remaining = duration - self.fs[L.F_ELAPSED]
         self.time = start + duration
         self.energy_lost += self.fs[L.F_ELOST] - e0
         return CollisionLog.concatenate(pieces) if record else None
 
-    def _raise_collapse(self, start):
+    def _raise_collapse(self, start, log):
         i, j = int(self.ic[L.I_COLLAPSE_I]), int(self.ic[L.I_COLLAPSE_J])
         t = start + self.fs[L.F_T_COLLAPSE]
-        involved = np.flatnonzero(self.burst > self.integrator.collapse_count // 2)
+        involved = np.flatnonzero(self.burst >= min(10, self.integrator.collapse_count))
         involved = sorted(set(involved.tolist()) | {i, j})
         raise InelasticCollapse(
             f"inelastic collapse at t = {t:.10g}: bodies {involved[:20]} collided more "
@@ -249,7 +250,7 @@ class EventDrivenEngine:
             "diverging). Raise the restitution e, lower the area fraction, or run with a "
             "contact-time model (Luding & McNamara's TC model) that makes such repeated "
             "collisions elastic.", time=t, particles=involved,
-            collisions=int(self.burst[i]))
+            collisions=int(self.burst[i]), log=log)
 
     def state(self):
         """A State copy at the current time (every body synchronised)."""

@@ -33,7 +33,6 @@ Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 import math
 
 import numba as nb
-import numpy as np
 
 # --- SPECIALISATION BEGIN ---
 from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
@@ -49,6 +48,7 @@ RECORD = True
 # --- SPECIALISATION END ---
 
 INF = math.inf
+CELL_MARGIN = 1e-9  # extra reach (in cells) of the windows searched in sliding bands
 SCAN_ALL = 0
 SCAN_RIGHT = 1
 SCAN_LEFT = 2
@@ -112,6 +112,32 @@ def band_frame(geo, band_x0, b, t):
     if SHEARED:
         return band_x0[b] + geo[6] * ((b + 0.5) * geo[5] - 0.5 * geo[1]) * t
     return 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def band_shift(geo, band_x0, fs, b, bb, ky, t):
+    """Lab x of band b's frame minus that of image row ky of band bb, in cells, at t."""
+    offset = fs[F_OFFSET] + geo[6] * geo[1] * t
+    return (band_frame(geo, band_x0, b, t) - band_frame(geo, band_x0, bb, t)
+            - ky * offset) / geo[4]
+
+
+@nb.njit(cache=True)
+def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
+    """First and last cell (unwrapped indices) of band bb, image row ky, that can come
+    within reach of cell a of band b at some time in [t, t_end].
+
+    Cells c of width w >= range can hold a partner of a body of cell a iff
+    F + a - 2 < c < F + a + 2, F = band_shift, which moves linearly in time; both ends
+    are evaluated directly (not one from the other) so every scan in a period sees the
+    same end value, and widened by CELL_MARGIN against rounding at integer F.
+    """
+    f0 = band_shift(geo, band_x0, fs, b, bb, ky, t)
+    f1 = band_shift(geo, band_x0, fs, b, bb, ky, t_end)
+    fmin = f0 if f0 < f1 else f1
+    fmax = f1 if f0 < f1 else f0
+    return (int(math.floor(a - 2 + fmin - CELL_MARGIN)) + 1,
+            int(math.ceil(a + 2 + fmax + CELL_MARGIN)) - 1)
 
 
 @nb.njit(cache=True)
@@ -228,10 +254,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
     ly = geo[1]
     nx = int(geo[2])
     ny = int(geo[3])
-    w = geo[4]
-    h = geo[5]
     rng = geo[7]
-    gamma = geo[6]
     c = cell[i]
     b = c // nx
     a = c - b * nx
@@ -245,7 +268,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
         wi = angv[i]
     offset = fs[F_OFFSET]
     if SHEARED:
-        offset += gamma * ly * t
+        offset += geo[6] * ly * t
     best = ev_t[i]
     for db in range(-1, 2):
         bb = b + db
@@ -259,15 +282,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
         c_lo = a - 1
         c_hi = a + 1
         if SHEARED and db != 0:
-            # frame of band b seen from image row ky of band bb, now and at the re-base
-            f0 = (band_frame(geo, band_x0, b, t) - band_frame(geo, band_x0, bb, t)
-                  - ky * offset) / w
-            rate = gamma * (((b + 0.5) * h) - ((bb + 0.5) * h) - ky * ly) / w
-            f1 = f0 + rate * (fs[F_REBASE] - t)
-            fmin = f0 if f0 < f1 else f1
-            fmax = f1 if f0 < f1 else f0
-            c_lo = int(math.floor(a - 2 + fmin)) + 1
-            c_hi = int(math.ceil(a + 2 + fmax)) - 1
+            c_lo, c_hi = sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, fs[F_REBASE])
         if columns == SCAN_RIGHT:
             c_lo = c_hi
         elif columns == SCAN_LEFT:
@@ -342,12 +357,16 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
     ry = pos[i, 1] - pos[j, 1] - sy
     thi = 0.0
     thj = 0.0
+    wi = 0.0
+    wj = 0.0
     if ROTATING:
         thi = ang[i]
         thj = ang[j]
-    nx, ny, cax, cay, cbx, cby = shape_contact(sp, sp, rx, ry, thi, thj)
+        wi = angv[i]
+        wj = angv[j]
     gx = vel[i, 0] - vel[j, 0] - svx
     gy = vel[i, 1] - vel[j, 1]
+    nx, ny, cax, cay, cbx, cby = shape_contact(sp, sp, rx, ry, gx, gy, thi, wi, thj, wj)
     if ROTATING:
         gx += -angv[i] * cay + angv[j] * cby
         gy += angv[i] * cax - angv[j] * cbx
@@ -495,7 +514,6 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
     ly = geo[1]
     nx = int(geo[2])
     ny = int(geo[3])
-    w = geo[4]
     count = 0
     for i in range(len(cell)):
         b = cell[i] // nx
@@ -512,10 +530,7 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
             c_lo = a - 1
             c_hi = a + 1
             if SHEARED and db != 0:
-                f0 = (band_frame(geo, band_x0, b, 0.0) - band_frame(geo, band_x0, bb, 0.0)
-                      - ky * fs[F_OFFSET]) / w
-                c_lo = int(math.floor(a - 2 + f0)) + 1
-                c_hi = int(math.ceil(a + 2 + f0)) - 1
+                c_lo, c_hi = sliding_cells(geo, band_x0, fs, a, b, bb, ky, 0.0, 0.0)
             ncell = c_hi - c_lo + 1
             if ncell > nx:
                 ncell = nx

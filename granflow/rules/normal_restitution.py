@@ -1,16 +1,17 @@
 """``NormalRestitution(e)``: smooth inelastic impact, eq. (2.1)-(2.2) of the paper.
 
 With g the relative velocity of the contact points (eq. 2.1) and n the unit normal
-along the line joining the centres of the two touching disks,
-
-    n . g' = -e n . g,      (I - n n) . g' = (I - n n) . g,
-
-achieved by the impulse P = J n on body a (and -P on b) with
+along the line joining the centres of the two touching disks, the normal part is
+reversed and scaled, n . g' = -e n . g, by a purely normal impulse (smooth bodies: no
+friction) P = J n on body a (and -P on b) with
 
     J = -(1 + e) (g . n) / (1/m_a + 1/m_b + (ca x n)^2 / I_a + (cb x n)^2 / I_b)   (2.2)
 
 (the paper's 2/m for equal masses). The kinetic energy lost is
-(1 - e^2) (g . n)^2 / (2 K), K the denominator of J.
+(1 - e^2) (g . n)^2 / (2 K), K the denominator of J. The paper also writes
+(I - n n) . g' = (I - n n) . g; with the impulse (2.2) that holds only for contacts
+whose arms are parallel to n (disks): off-centre, the spin the normal impulse creates
+changes the tangential contact velocity too. This rule implements (2.2).
 """
 
 import attrs

@@ -15,9 +15,10 @@ positive; a body-frame point o sits at position + R(angle) o.
     (r(t) = r + v t, theta(t) = theta + omega t), first touch; ``inf`` if they do not.
     ``0.0`` if they overlap now and approach; overlapping and receding is not a contact
     (the stable rule of Bannerman et al. 2014). Must never step over a root.
-``contact(pa, pb, rx, ry, tha, thb) -> (nx, ny, cax, cay, cbx, cby)``
-    At (or within rounding of) contact: the unit normal n pointing from b into a, and
-    the contact point relative to a's and to b's centre of mass.
+``contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb) -> (nx, ny, cax, cay, cbx, cby)``
+    At contact (within the search's tolerance): the unit normal n pointing from b into a, and
+    the contact point relative to a's and to b's centre of mass. Where two parts touch
+    at once (a concave body), the one approaching, as found by ``time_to_contact``.
 ``gap(pa, pb, rx, ry, tha, thb) -> float``
     Signed surface separation (length): > 0 apart, 0 touching, < 0 overlapping. Used
     by overlap checks; its magnitude is exact for disks and disk unions.

@@ -13,7 +13,7 @@ import numpy as np
 
 from .._validate import positive
 from .base import Shape, ShapeKernels
-from .disk_pair import _translating_root
+from .disk_pair import translating_root
 from .fused_disks import HEADER
 
 
@@ -21,7 +21,7 @@ from .fused_disks import HEADER
 def disk_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     """Exact earliest root of |r + v t| = (D_a + D_b)/2 in [0, t_max] (inf if none)."""
     sigma = 0.5 * (pa[HEADER + 2] + pb[HEADER + 2])
-    return _translating_root(rx, ry, vx, vy, sigma * sigma, t_max)
+    return translating_root(rx, ry, vx, vy, sigma * sigma, t_max)
 
 
 @nb.njit
@@ -31,7 +31,7 @@ def disk_gap(pa, pb, rx, ry, tha, thb):
 
 
 @nb.njit
-def disk_contact(pa, pb, rx, ry, tha, thb):
+def disk_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb):
     """Normal r/|r| (b into a) and contact arms (radius-weighted point on the centre line)."""
     dist = math.sqrt(rx * rx + ry * ry)
     nx = rx / dist

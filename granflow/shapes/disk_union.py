@@ -68,7 +68,8 @@ def _uncovered_arcs(k, centres, radii):
         if dist >= r + rm or dist <= abs(r - rm):
             continue
         base = math.atan2(dy, dx)
-        half = math.acos((r * r + dist * dist - rm * rm) / (2 * r * dist))
+        cos_half = (r * r + dist * dist - rm * rm) / (2 * r * dist)
+        half = math.acos(min(1.0, max(-1.0, cos_half)))  # rounding can leave [-1, 1]
         cuts += [(base - half) % (2 * math.pi), (base + half) % (2 * math.pi)]
     cuts.sort()
     arcs = []

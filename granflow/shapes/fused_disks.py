@@ -4,9 +4,8 @@ Parameter array (``params()``), shared with ``Disk``:
 ``[k, mass, moment_of_inertia, bounding_radius, ox_0, oy_0, D_0, ..., ox_k-1, oy_k-1, D_k-1]``
 (body-frame offsets of the disk centres from the centre of mass, and diameters).
 
-Two bodies touch when any of their disk pairs touches; the time to contact is the
-earliest over all pairs of ``disk_pair.pair_time_to_contact`` (each provably the
-earliest root of its pair), each searched only up to the best time found so far.
+Two bodies touch when any of their disk pairs touches; ``fused_time_to_contact`` finds
+the earliest such time with one guaranteed-earliest search over all pairs at once.
 """
 
 import math
@@ -18,68 +17,111 @@ import numpy as np
 from .._validate import finite, positive
 from ..errors import ParameterError
 from .base import Shape, ShapeKernels
-from .disk_pair import pair_gap, pair_time_to_contact, rotate
+from .disk_pair import APPROACH_TOL, F_TOL, pair_gap, safe_step, translating_root
 from .disk_union import union_moments
 
 HEADER = 4  # k, mass, inertia, bounding radius
-
-
-@nb.njit(inline="always")
-def _disk_pair(pa, pb, k):
-    """Offsets (ax, ay, bx, by) and contact distance sigma of disk pair k = p * kb + q."""
-    kb = int(pb[0])
-    p = k // kb
-    q = k - p * kb
-    return (pa[HEADER + 3 * p], pa[HEADER + 3 * p + 1], pb[HEADER + 3 * q],
-            pb[HEADER + 3 * q + 1],
-            0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2]))
 
 
 @nb.njit
 def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     """Earliest contact time of two rigid disk unions (Shape kernel contract).
 
-    The disk pair closest now is searched first; every other pair is skipped when its
-    current gap g cannot close before the best time so far (|dg/dt| <= |v| +
-    |wa| |a| + |wb| |b|), else searched only up to that time.
+    Without rotation: the smallest exact quadratic root over all disk pairs. With
+    rotation, one search over all disk pairs at once (every pair's f evaluated from
+    the same two rotations per step), which is Frenkel's search applied to
+    min_pq f_pq(t): inside the window |r + v t| <= reach (no disk pair touches outside
+    it; reach = max sigma + max |a| + max |b|), every pair has |f''| <= F2 =
+    2 (V^2 + (reach + max |a| + max |b|) A), V = |v| + |wa| max|a| + |wb| max|b|,
+    A = wa^2 max|a| + wb^2 max|b|. From t no pair's root lies before t + s, s the
+    smallest over pairs of the positive root of f + f' s - F2 s^2 / 2 (Newton from above
+    near a simple root). Contact: some pair with f <= F_TOL sigma^2 and approaching.
+    A pair within that tolerance but not approaching (grazing, or a rounding-deep
+    overlap receding) is stepped past keeping f > -F_TOL sigma^2, by at least
+    sqrt(2 F_TOL sigma_min^2 / F2).
     """
-    npairs = int(pa[0]) * int(pb[0])
-    ca, sa = math.cos(tha), math.sin(tha)
-    cb, sb = math.cos(thb), math.sin(thb)
-    speed = math.sqrt(vx * vx + vy * vy)
-    first = 0
-    g_first = math.inf
-    for k in range(npairs):
-        g = _gap_now(pa, pb, k, rx, ry, ca, sa, cb, sb)
-        if g < g_first:
-            g_first = g
-            first = k
-    ax, ay, bx, by, sigma = _disk_pair(pa, pb, first)
-    best = pair_time_to_contact(rx, ry, vx, vy, ax, ay, tha, wa, bx, by, thb, wb, sigma,
-                                t_max)
-    for k in range(npairs):
-        if k == first:
-            continue
-        limit = best if best < t_max else t_max
-        ax, ay, bx, by, sigma = _disk_pair(pa, pb, k)
-        bound = speed + abs(wa) * math.sqrt(ax * ax + ay * ay) + abs(wb) * math.sqrt(
-            bx * bx + by * by)
-        if _gap_now(pa, pb, k, rx, ry, ca, sa, cb, sb) > bound * limit:
-            continue
-        t = pair_time_to_contact(rx, ry, vx, vy, ax, ay, tha, wa, bx, by, thb, wb, sigma,
-                                 limit)
-        if t < best:
-            best = t
-    return best
-
-
-@nb.njit(inline="always")
-def _gap_now(pa, pb, k, rx, ry, ca, sa, cb, sb):
-    """Current gap of disk pair k, given cos and sin of both bodies' angles."""
-    ax, ay, bx, by, sigma = _disk_pair(pa, pb, k)
-    dx = rx + ca * ax - sa * ay - (cb * bx - sb * by)
-    dy = ry + sa * ax + ca * ay - (sb * bx + cb * by)
-    return math.sqrt(dx * dx + dy * dy) - sigma
+    ka = int(pa[0])
+    kb = int(pb[0])
+    la = 0.0
+    lb = 0.0
+    sig_max = 0.0
+    sig_min = math.inf
+    for p in range(ka):
+        la = max(la, math.hypot(pa[HEADER + 3 * p], pa[HEADER + 3 * p + 1]))
+        for q in range(kb):
+            sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+            sig_max = max(sig_max, sigma)
+            sig_min = min(sig_min, sigma)
+    for q in range(kb):
+        lb = max(lb, math.hypot(pb[HEADER + 3 * q], pb[HEADER + 3 * q + 1]))
+    spin = abs(wa) * la + abs(wb) * lb
+    v2 = vx * vx + vy * vy
+    vmax = math.sqrt(v2) + spin
+    reach = sig_max + la + lb
+    f2 = 2.0 * (vmax * vmax + (reach + la + lb) * (wa * wa * la + wb * wb * lb))
+    if spin == 0.0 or f2 == 0.0:  # no rotation, or so slow that its bound underflows
+        best = math.inf
+        ca, sa = math.cos(tha), math.sin(tha)
+        cb, sb = math.cos(thb), math.sin(thb)
+        for p in range(ka):
+            ax = pa[HEADER + 3 * p]
+            ay = pa[HEADER + 3 * p + 1]
+            for q in range(kb):
+                bx = pb[HEADER + 3 * q]
+                by = pb[HEADER + 3 * q + 1]
+                sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+                t = translating_root(rx + ca * ax - sa * ay - (cb * bx - sb * by),
+                                     ry + sa * ax + ca * ay - (sb * bx + cb * by),
+                                     vx, vy, sigma * sigma, t_max)
+                best = min(best, t)
+        return best
+    lo = 0.0
+    hi = t_max
+    r2 = rx * rx + ry * ry
+    if v2 > 0.0:
+        rv = rx * vx + ry * vy
+        disc = rv * rv - v2 * (r2 - reach * reach)
+        if disc < 0.0:
+            return math.inf
+        sq = math.sqrt(disc)
+        t_out = (-rv + sq) / v2
+        if t_out < 0.0:
+            return math.inf
+        lo = max(lo, (-rv - sq) / v2)
+        hi = min(hi, t_out)
+    elif r2 > reach * reach:
+        return math.inf
+    if lo > hi:
+        return math.inf
+    min_step = math.sqrt(2.0 * F_TOL * sig_min * sig_min / f2)
+    t = lo
+    while t <= hi:
+        ca, sa = math.cos(tha + wa * t), math.sin(tha + wa * t)
+        cb, sb = math.cos(thb + wb * t), math.sin(thb + wb * t)
+        step = math.inf
+        for p in range(ka):
+            pax = ca * pa[HEADER + 3 * p] - sa * pa[HEADER + 3 * p + 1]
+            pay = sa * pa[HEADER + 3 * p] + ca * pa[HEADER + 3 * p + 1]
+            for q in range(kb):
+                pbx = cb * pb[HEADER + 3 * q] - sb * pb[HEADER + 3 * q + 1]
+                pby = sb * pb[HEADER + 3 * q] + cb * pb[HEADER + 3 * q + 1]
+                sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+                dx = rx + vx * t + pax - pbx
+                dy = ry + vy * t + pay - pby
+                # d' = v + wa x (R a) - wb x (R b), with w x p = (-w p_y, w p_x)
+                f = dx * dx + dy * dy - sigma * sigma
+                fp = 2.0 * (dx * (vx - wa * pay + wb * pby) + dy * (vy + wa * pax - wb * pbx))
+                f_tol = F_TOL * sigma * sigma
+                if f <= f_tol:
+                    if fp < -APPROACH_TOL * 2.0 * sigma * vmax:
+                        return t
+                    s = safe_step(f + f_tol, fp, f2) if f + f_tol > 0.0 else min_step
+                    s = max(s, min_step)
+                else:
+                    s = safe_step(f, fp, f2)
+                step = min(step, s)
+        t += step
+    return math.inf
 
 
 @nb.njit
@@ -96,37 +138,69 @@ def fused_gap(pa, pb, rx, ry, tha, thb):
     return best
 
 
-@nb.njit
-def fused_contact(pa, pb, rx, ry, tha, thb):
-    """Normal (b into a) and contact arms of the touching disk pair (smallest gap).
+CONTACT_BAND = 1e-9  # disk pairs within this gap (x sigma) of the closest one touch too
 
-    The contact point lies on the line of the two disk centres, dividing it in the
-    ratio of the radii (exactly on both surfaces when they touch).
+
+@nb.njit
+def fused_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb):
+    """Normal (b into a) and contact arms of the touching disk pair.
+
+    Among the disk pairs whose gap is within CONTACT_BAND sigma of the smallest (two
+    can touch at once where a body is concave), the one approaching fastest; so the
+    pair executed is the pair the prediction found approaching. The contact point
+    lies on the line of the two disk centres, dividing it in the ratio of the radii
+    (exactly on both surfaces when they touch).
     """
-    best = math.inf
-    nx = 1.0
-    ny = 0.0
-    cax = 0.0
-    cay = 0.0
-    for p in range(int(pa[0])):
-        da = pa[HEADER + 3 * p + 2]
-        for q in range(int(pb[0])):
-            db = pb[HEADER + 3 * q + 2]
-            sigma = 0.5 * (da + db)
-            g, dx, dy = pair_gap(rx, ry, pa[HEADER + 3 * p], pa[HEADER + 3 * p + 1], tha,
-                                 pb[HEADER + 3 * q], pb[HEADER + 3 * q + 1], thb, sigma)
-            if g < best:
-                best = g
-                dist = g + sigma
-                nx = dx / dist
-                ny = dy / dist
-                pax, pay = rotate(tha, pa[HEADER + 3 * p], pa[HEADER + 3 * p + 1])
-                # contact point relative to a's centre: a's disk centre minus the part
-                # of d on a's side, d * Da / (Da + Db)
-                frac = da / (da + db)
-                cax = pax - frac * dx
-                cay = pay - frac * dy
+    ka = int(pa[0])
+    kb = int(pb[0])
+    ca, sa = math.cos(tha), math.sin(tha)
+    cb, sb = math.cos(thb), math.sin(thb)
+    g_min = math.inf
+    for p in range(ka):
+        for q in range(kb):
+            g = _pair_state(pa, pb, p, q, rx, ry, vx, vy, ca, sa, wa, cb, sb, wb)[0]
+            g_min = min(g_min, g)
+    best_speed = math.inf
+    best_p = 0
+    best_q = 0
+    for p in range(ka):
+        for q in range(kb):
+            g, speed, sigma, dx, dy, pax, pay = _pair_state(pa, pb, p, q, rx, ry, vx, vy,
+                                                             ca, sa, wa, cb, sb, wb)
+            if g <= g_min + CONTACT_BAND * sigma and speed < best_speed:
+                best_speed = speed
+                best_p = p
+                best_q = q
+    g, speed, sigma, dx, dy, pax, pay = _pair_state(pa, pb, best_p, best_q, rx, ry, vx, vy,
+                                                     ca, sa, wa, cb, sb, wb)
+    dist = g + sigma
+    nx = dx / dist
+    ny = dy / dist
+    # contact point relative to a's centre: a's disk centre minus the part of d on
+    # a's side, d * Da / (Da + Db)
+    frac = pa[HEADER + 3 * best_p + 2] / (2.0 * sigma)
+    cax = pax - frac * dx
+    cay = pay - frac * dy
     return nx, ny, cax, cay, cax + rx, cay + ry
+
+
+@nb.njit(inline="always")
+def _pair_state(pa, pb, p, q, rx, ry, vx, vy, ca, sa, wa, cb, sb, wb):
+    """Gap, normal speed d|d|/dt, sigma, d and a's rotated offset for disk pair (p, q)."""
+    ax = pa[HEADER + 3 * p]
+    ay = pa[HEADER + 3 * p + 1]
+    bx = pb[HEADER + 3 * q]
+    by = pb[HEADER + 3 * q + 1]
+    pax = ca * ax - sa * ay
+    pay = sa * ax + ca * ay
+    pbx = cb * bx - sb * by
+    pby = sb * bx + cb * by
+    sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+    dx = rx + pax - pbx
+    dy = ry + pay - pby
+    dist = math.sqrt(dx * dx + dy * dy)
+    speed = (dx * (vx - wa * pay + wb * pby) + dy * (vy + wa * pax - wb * pbx)) / dist
+    return dist - sigma, speed, sigma, dx, dy, pax, pay
 
 
 FUSED_KERNELS = ShapeKernels(fused_time_to_contact, fused_contact, fused_gap)

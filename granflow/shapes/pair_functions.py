@@ -22,9 +22,9 @@ def time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
 
 
 @nb.njit(cache=True)
-def contact(pa, pb, rx, ry, tha, thb):
+def contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb):
     """The shape's contact kernel (Shape kernel contract)."""
-    return shape_contact(pa, pb, rx, ry, tha, thb)
+    return shape_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb)
 
 
 @nb.njit(cache=True)

@@ -1,0 +1,61 @@
+"""The paper's observables (DESIGN section 6) and the ``Observable`` protocol.
+
+``paper()`` returns a fresh list of the full set; ``observe`` drives any list of them
+over a simulation; ``collect`` gathers their results. See ``base`` for the protocol and
+units, ``kinematics`` and ``collisional`` for the shared definitions (peculiar velocity,
+stress, energy balance), ``granflow.statistics`` for the errors.
+"""
+
+from .angular_velocity import MeanAngularVelocity
+from .base import Observable
+from .dissipation import Dissipation
+from .driver import observe
+from .energy_balance import EnergyBalance
+from .fits import PowerLawFit, fit_aspect, fit_power_law, fit_restitution
+from .frequency import CollisionFrequency
+from .histogram import Histogram
+from .order import OrientationalOrder
+from .profiles import Profiles
+from .ratios import PaperRatios
+from .stress import Stress
+from .temperature import GranularTemperature
+from .velocity_distribution import VelocityDistribution
+
+BUILTIN = {cls.__name__: cls for cls in (
+    OrientationalOrder, GranularTemperature, VelocityDistribution, CollisionFrequency,
+    Stress, Dissipation, MeanAngularVelocity, Profiles, PaperRatios, EnergyBalance)}
+
+
+def paper():
+    """A fresh list of the paper's observables, with default parameters."""
+    return [OrientationalOrder(), GranularTemperature(), VelocityDistribution(),
+            CollisionFrequency(), Stress(), Dissipation(), MeanAngularVelocity(),
+            Profiles(), PaperRatios(), EnergyBalance()]
+
+
+def from_dict(data, registry=None):
+    """Rebuild an observable from ``Observable.to_dict()`` (built-ins, or ``registry``:
+    class name -> class, for plugins)."""
+    data = dict(data)
+    kind = data.pop("type")
+    classes = {**BUILTIN, **(registry or {})}
+    if kind not in classes:
+        raise ValueError(f"unknown observable type {kind!r}; known: {sorted(classes)}")
+    return classes[kind](**data)
+
+
+def collect(observables, cut="auto"):
+    """dict observable name -> its ``result(cut)``. With ``cut="auto"`` one common cut,
+    the largest MSER cut of all observables, is used for all of them."""
+    if isinstance(cut, str):
+        cut = max([o.resolve_cut(cut) for o in observables] or [0])
+    return {o.name: o.result(cut) for o in observables}
+
+
+__all__ = [
+    "BUILTIN", "CollisionFrequency", "Dissipation", "EnergyBalance",
+    "GranularTemperature", "Histogram", "MeanAngularVelocity", "Observable",
+    "OrientationalOrder", "PaperRatios", "PowerLawFit", "Profiles", "Stress",
+    "VelocityDistribution", "collect", "fit_aspect", "fit_power_law", "fit_restitution",
+    "from_dict", "observe", "paper",
+]

@@ -1,0 +1,228 @@
+"""The abstract ``Observable``: one measured quantity of a run.
+
+Sampling protocol (what a driver such as ``Simulation.run`` or ``observe`` does):
+
+1. ``start(scene, state)`` with the synchronised state at the beginning of the
+   measurement (after equilibration). It resets everything; it takes no sample.
+2. For each interval k = 1, 2, ... of equal length ``duration``:
+   ``collisions(log, duration)`` with the ``CollisionLog`` of that interval (only if
+   ``needs`` is "log" or "both"), then ``sample(state)`` with the synchronised state
+   at its end (only if ``needs`` is "snapshots" or "both"), in this order.
+
+So sample k of every series refers to interval k: snapshot values are taken at its
+end, log values are its totals divided by its length. All series of all observables of
+a run have the same length and the same times, and a cut (an integer number of leading
+samples) means the same thing for all of them.
+
+``series()`` gives the per-sample time series (1D arrays; ``Profiles`` gives 2D
+arrays, samples x slabs); ``result(cut)`` reduces them to ``Estimate``s (value and
+standard error, ``granflow.statistics``), after the steady-state cut: "auto" takes the
+largest MSER cut among the observable's series. ``to_hdf5(group)`` writes both, with
+units as attributes.
+
+Units (``UNITS``): lengths in disk diameters D, masses in body masses m, times in tau
+(the inverse shear rate, or whatever time unit the run uses). Stresses are 2D (force
+per length): m / tau^2. Pressure tensors are positive in compression
+(docs/conventions.md).
+"""
+
+import abc
+import math
+from collections import defaultdict
+from typing import ClassVar, Mapping
+
+import attrs
+import numpy as np
+
+from .. import statistics
+
+NEEDS = ("snapshots", "log", "both")
+
+DIMENSIONLESS = "1"
+TEMPERATURE = "m D^2 / tau^2"
+STRESS = "m / tau^2"
+RATE = "1 / tau"
+DISSIPATION = "m / tau^3"
+ANGLE = "rad"
+ANGULAR_VELOCITY = "rad / tau"
+VELOCITY = "D / tau"
+LENGTH = "D"
+TIME = "tau"
+
+
+@attrs.define(eq=False, slots=False)
+class Observable(abc.ABC):
+    """Base class of every observable (subclasses are attrs classes; their attrs fields
+    are their parameters, and ``to_dict`` serialises them).
+
+    Class attributes: ``name`` (the key under which a run stores it), ``needs`` (one of
+    "snapshots", "log", "both"), ``units`` (series and result keys -> units string).
+    Subclasses implement ``sample`` and/or ``collisions`` (recording with
+    ``_record``), and ``result``.
+    """
+
+    name: ClassVar[str] = "observable"
+    needs: ClassVar[str] = "snapshots"
+    units: ClassVar[Mapping[str, str]] = {}
+
+    # -- protocol ---------------------------------------------------------------------
+    def start(self, scene, state):
+        """Reset and remember the scene and the starting state (no sample is taken)."""
+        if self.needs not in NEEDS:
+            raise ValueError(f"{type(self).__name__}.needs must be one of {NEEDS}")
+        self.scene = scene
+        self.n = state.n
+        self.box = np.array(state.box, dtype=float)
+        self.area = float(self.box[0] * self.box[1])
+        self.start_time = float(state.time)
+        self.last_state = state
+        self._series = defaultdict(list)
+        self._histograms = defaultdict(list)
+        self._times = []
+        self._durations = []
+
+    def sample(self, state):
+        """Record what a synchronised snapshot at the end of an interval shows."""
+        self._check_started()
+        self._times.append(float(state.time))
+        self.last_state = state
+
+    def collisions(self, log, duration):
+        """Record what the collision log of one interval (of length ``duration``) shows."""
+        self._check_started()
+        if not duration > 0:
+            raise ValueError(f"duration must be > 0, got {duration!r}")
+        self._durations.append(float(duration))
+
+    def result(self, cut="auto"):
+        """dict name -> ``statistics.Estimate`` after dropping ``cut`` samples.
+
+        By default the mean and block error of every series; observables with derived
+        quantities extend it.
+        """
+        self._check_samples()
+        return self._means(cut)
+
+    def histograms(self, cut="auto"):
+        """dict name -> ``Histogram`` (empty for observables without distributions)."""
+        return {}
+
+    # -- data -------------------------------------------------------------------------
+    @property
+    def started(self):
+        return hasattr(self, "_series")
+
+    def _check_started(self):
+        if not self.started:
+            raise RuntimeError(f"{type(self).__name__}: call start(scene, state) first")
+
+    def _check_samples(self):
+        self._check_started()
+        if self.n_samples == 0:
+            raise RuntimeError(f"{type(self).__name__}: no complete sample recorded yet")
+
+    def _record(self, **values):
+        for key, value in values.items():
+            self._series[key].append(value)
+
+    def _record_histogram(self, key, density):
+        self._histograms[key].append(np.asarray(density, dtype=float))
+
+    @property
+    def n_samples(self):
+        """Number of complete samples (intervals) recorded so far."""
+        if not self.started:
+            return 0
+        lengths = [len(v) for v in self._series.values()]
+        return min(lengths) if lengths else 0
+
+    def series(self):
+        """dict key -> array of the per-sample values, first axis = sample (aligned,
+        trimmed to complete samples)."""
+        if not self.started:
+            return {}
+        n = self.n_samples
+        return {k: np.asarray(v[:n], dtype=float) for k, v in self._series.items()}
+
+    def times(self):
+        """End time of each recorded sample (from the snapshots, else from the start
+        time plus the interval lengths)."""
+        if not self.started:
+            return np.zeros(0)
+        n = self.n_samples
+        if self._times:
+            return np.asarray(self._times[:n])
+        return self.start_time + np.cumsum(self._durations)[:n]
+
+    def resolve_cut(self, cut="auto", keys=None):
+        """An integer cut: ``cut`` itself, or the largest MSER cut among the 1D series
+        (or among ``keys``)."""
+        s = self.series()
+        chosen = [s[k] for k in (keys if keys is not None else s) if np.ndim(s[k]) == 1]
+        return statistics.resolve_cut(cut, *chosen)
+
+    def _means(self, cut, keys=None):
+        """mean_with_error of each 1D series with one common cut."""
+        c = self.resolve_cut(cut)
+        s = self.series()
+        return {k: statistics.mean_with_error(v, c) for k, v in s.items()
+                if keys is None or k in keys}
+
+    def _derived(self, f, keys, cut):
+        """``statistics.function_of_means`` of f over the named series."""
+        s = self.series()
+        return statistics.function_of_means(f, [s[k] for k in keys], cut)
+
+    # -- output -----------------------------------------------------------------------
+    def unit(self, key):
+        """Units of a series or result key ("1" if dimensionless or unknown)."""
+        return self.units.get(key, DIMENSIONLESS)
+
+    def parameters(self):
+        """The observable's parameters (its attrs fields)."""
+        return attrs.asdict(self, recurse=False)
+
+    def to_dict(self):
+        """JSON-able description (``granflow.observables.from_dict`` rebuilds it)."""
+        return {"type": type(self).__name__, **self.parameters()}
+
+    def to_hdf5(self, group, cut="auto"):
+        """Write parameters, series, results and histograms into the h5py ``group``.
+
+        Layout: attributes ``observable`` (class name), ``name``, ``needs`` and one per
+        parameter; ``time`` (sample end times); ``series/<key>`` (attribute ``units``);
+        ``results/<key>`` holding the value, with attributes ``error``, ``units``,
+        ``n_samples``, ``cut``, ``n_effective``, ``converged``; ``histograms/<key>/``
+        with ``edges``, ``density``, ``error``.
+        """
+        group.attrs["observable"] = type(self).__name__
+        group.attrs["name"] = self.name
+        group.attrs["needs"] = self.needs
+        for key, value in self.parameters().items():
+            group.attrs[key] = value
+        group.create_dataset("time", data=self.times()).attrs["units"] = TIME
+        sg = group.create_group("series")
+        for key, value in self.series().items():
+            sg.create_dataset(key, data=value).attrs["units"] = self.unit(key)
+        c = self.resolve_cut(cut)
+        group.attrs["cut"] = c
+        rg = group.create_group("results")
+        for key, est in self.result(c).items():
+            ds = rg.create_dataset(key, data=np.asarray(est.value, dtype=float))
+            ds.attrs["error"] = np.asarray(est.error, dtype=float)
+            ds.attrs["units"] = self.unit(key)
+            ds.attrs["n_samples"] = est.n_samples
+            ds.attrs["cut"] = est.cut
+            ds.attrs["n_effective"] = est.n_effective
+            ds.attrs["converged"] = bool(est.converged)
+        hists = self.histograms(c)
+        if hists:
+            hg = group.create_group("histograms")
+            for key, h in hists.items():
+                h.to_hdf5(hg.create_group(key))
+
+
+def nan_estimate(n_samples=0, cut=0):
+    """The Estimate reported where a quantity is undefined (for example the energy
+    balance of an elastic or unsheared run)."""
+    return statistics.Estimate(math.nan, math.nan, n_samples, cut, math.nan, False)

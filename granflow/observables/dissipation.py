@@ -1,0 +1,24 @@
+"""``Dissipation``: Gamma, the energy lost in collisions per unit area and time.
+
+Per interval of length t, Gamma = sum(energy_lost) / (A t), A = lx ly. In steady shear
+it equals the shear work (``EnergyBalance``). The paper's scaled rates D' and D''
+(section 3.5) are derived ratios and live in ``PaperRatios``.
+"""
+
+import attrs
+
+from .base import DISSIPATION, Observable
+from .collisional import dissipation_rate
+
+
+@attrs.define(eq=False, slots=False)
+class Dissipation(Observable):
+    """Gamma from the collision log."""
+
+    name = "dissipation"
+    needs = "log"
+    units = {"Gamma": DISSIPATION}
+
+    def collisions(self, log, duration):
+        super().collisions(log, duration)
+        self._record(Gamma=dissipation_rate(log, self.area, duration))

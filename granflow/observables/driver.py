@@ -1,0 +1,39 @@
+"""``observe``: the reference sampling loop of the ``Observable`` protocol.
+
+``Simulation.run`` is the full-featured driver (files, checkpoints, target errors);
+this function is the minimal one, for scripts and tests, and documents the protocol in
+code.
+"""
+
+from ..errors import ParameterError
+
+
+def observe(simulation, observables, duration, every, equilibrate=0.0):
+    """Run ``simulation`` for ``equilibrate`` (not observed), then ``duration`` in
+    intervals of ``every`` (times in the simulation's time unit; strain = time x shear
+    rate), feeding each observable; returns the observables.
+
+    ``duration`` is rounded to a whole number of intervals. The log is recorded only if
+    an observable needs it.
+    """
+    if not every > 0:
+        raise ParameterError(f"every must be > 0, got {every!r}")
+    count = int(round(duration / every))
+    if count < 1:
+        raise ParameterError(f"duration {duration!r} holds no interval of {every!r}")
+    if equilibrate > 0:
+        simulation.advance(equilibrate, record=False)
+    state = simulation.state
+    for o in observables:
+        o.start(simulation.scene, state)
+    wants_log = [o for o in observables if o.needs in ("log", "both")]
+    wants_state = [o for o in observables if o.needs in ("snapshots", "both")]
+    for _ in range(count):
+        log = simulation.advance(every, record=bool(wants_log))
+        for o in wants_log:
+            o.collisions(log, every)
+        if wants_state:
+            state = simulation.state
+            for o in wants_state:
+                o.sample(state)
+    return observables

@@ -1,0 +1,57 @@
+"""``EnergyBalance``: shear work over dissipation, 1 in a steady sheared state.
+
+Per sample, the shear work per unit area and time (``collisional`` derives it exactly)
+
+    W = -gamma (P^k_xy + P^c_yx)
+
+(P^c_yx: y-separation times x-impulse; kinetic part from the snapshot, collisional part
+from the interval's log), and Gamma = sum(energy lost) / (A t). Results: ``shear_work``,
+``Gamma`` and ``ratio`` = <W> / <Gamma> (delta method). ``ratio`` is nan where it is
+undefined: without shear (gamma = 0) or for an elastic rule (no dissipation, no steady
+state).
+"""
+
+import attrs
+
+from ..statistics import function_of_means, mean_with_error
+from .base import DISSIPATION, Observable, nan_estimate
+from .collisional import collisional_stress, dissipation_rate
+from .kinematics import kinetic_stress
+
+
+@attrs.define(eq=False, slots=False)
+class EnergyBalance(Observable):
+    """``slabs``/``local_mean``: the peculiar velocity of the kinetic stress."""
+
+    slabs: int = attrs.field(default=10, converter=int)
+    local_mean: bool = True
+
+    name = "energy_balance"
+    needs = "both"
+    units = {"shear_work": DISSIPATION, "Gamma": DISSIPATION,
+             "shear_work_kinetic": DISSIPATION, "shear_work_collisional": DISSIPATION}
+
+    def sample(self, state):
+        super().sample(state)
+        _, kxy, _ = kinetic_stress(state, self.scene, self.slabs, self.local_mean)
+        self._record(shear_work_kinetic=-self.scene.boundary.shear_rate * kxy)
+
+    def collisions(self, log, duration):
+        super().collisions(log, duration)
+        _, _, yx, _ = collisional_stress(log, self.area, duration)
+        self._record(shear_work_collisional=-self.scene.boundary.shear_rate * yx,
+                     Gamma=dissipation_rate(log, self.area, duration))
+
+    def result(self, cut="auto"):
+        self._check_samples()
+        c = self.resolve_cut(cut)
+        out = self._means(c)
+        s = self.series()
+        w = s["shear_work_kinetic"] + s["shear_work_collisional"]
+        out["shear_work"] = mean_with_error(w, c)
+        dissipative = getattr(self.scene.rule, "dissipative", True)
+        if self.scene.boundary.shear_rate == 0.0 or not dissipative:
+            out["ratio"] = nan_estimate(len(w) - c, c)
+        else:
+            out["ratio"] = function_of_means(lambda a, b: a / b, [w, s["Gamma"]], c)
+        return out

@@ -1,0 +1,77 @@
+"""``OrientationalOrder``: the order tensor Q, S, theta_p and P(theta) (paper eq. 3.1).
+
+With u_i = (cos angle_i, sin angle_i) the orientation of body i (for a dumbbell, the
+line joining its disk centres),
+
+    Q_ab = (1/N) < sum_i (2 u_a u_b - delta_ab) > ,
+
+so Q_xx = -Q_yy = <cos 2 theta> and Q_xy = Q_yx = <sin 2 theta>, averaged over bodies
+and snapshots. Q is symmetric and traceless; its eigenvalues are +-S with
+
+    S = sqrt(Q_xx^2 + Q_xy^2)   (the order parameter, largest eigenvalue of <Q>),
+    theta_p = atan2(Q_xy, Q_xx) / 2  in (-pi/2, pi/2]  (the angle of its eigenvector).
+
+S and theta_p are computed from the time-averaged Q (as in the paper), with errors by
+the delta method (``statistics.function_of_means``). The mean of the per-snapshot S,
+``S_snapshot``, is also reported: it is biased upwards by finite N (an isotropic state
+of N bodies has <S_snapshot> = sqrt(pi / (4 N)), while <S> -> 0).
+
+P(theta): the density of theta mod pi in [-pi/2, pi/2), one histogram per snapshot.
+Its two-term Fourier series is fixed by Q:
+P(theta) ~ 1/pi + (2 S / pi) cos 2 (theta - theta_p)  (``fourier_fit``).
+"""
+
+import math
+
+import attrs
+import numpy as np
+
+from .base import ANGLE, Observable
+from .histogram import Histogram, density
+
+
+@attrs.define(eq=False, slots=False)
+class OrientationalOrder(Observable):
+    """Q, S, theta_p and P(theta). ``bins``: histogram bins of P(theta) over a width pi."""
+
+    bins: int = attrs.field(default=36, converter=int)
+
+    name = "order"
+    needs = "snapshots"
+    units = {"theta_p": ANGLE, "theta_p_snapshot": ANGLE}
+
+    @property
+    def edges(self):
+        return np.linspace(-0.5 * math.pi, 0.5 * math.pi, self.bins + 1)
+
+    def sample(self, state):
+        super().sample(state)
+        th = np.asarray(state.angles, dtype=float)
+        qxx = float(np.mean(np.cos(2.0 * th)))
+        qxy = float(np.mean(np.sin(2.0 * th)))
+        self._record(Q_xx=qxx, Q_xy=qxy, S_snapshot=math.hypot(qxx, qxy),
+                     theta_p_snapshot=0.5 * math.atan2(qxy, qxx))
+        wrapped = np.mod(th + 0.5 * math.pi, math.pi) - 0.5 * math.pi
+        self._record_histogram("P_theta", density(wrapped, self.edges))
+
+    def result(self, cut="auto"):
+        self._check_samples()
+        c = self.resolve_cut(cut, keys=("Q_xx", "Q_xy"))
+        out = self._means(c, keys=("Q_xx", "Q_xy", "S_snapshot"))
+        qxx = out["Q_xx"]
+        out["Q_yy"] = attrs.evolve(qxx, value=-qxx.value)
+        out["S"] = self._derived(lambda a, b: math.hypot(a, b), ("Q_xx", "Q_xy"), c)
+        out["theta_p"] = self._derived(lambda a, b: 0.5 * math.atan2(b, a),
+                                       ("Q_xx", "Q_xy"), c)
+        return out
+
+    def histograms(self, cut="auto"):
+        c = self.resolve_cut(cut, keys=("Q_xx", "Q_xy"))
+        return {"P_theta": Histogram.from_samples(self.edges, self._histograms["P_theta"],
+                                                  c, ANGLE)}
+
+    def fourier_fit(self, theta, cut="auto"):
+        """1/pi + (2 S / pi) cos 2 (theta - theta_p), S and theta_p from ``result``."""
+        r = self.result(cut)
+        return (1.0 / math.pi + 2.0 * r["S"].value / math.pi
+                * np.cos(2.0 * (np.asarray(theta) - r["theta_p"].value)))

@@ -1,0 +1,87 @@
+"""``Stress``: the pressure tensor, kinetic + collisional (paper section 3.4).
+
+Sign: P is the pressure tensor, positive in compression (docs/conventions.md). Per
+sample (interval of length t ending with the snapshot):
+
+    P^k_ab = (1/A) (N / dof) sum_i m v'_a v'_b          (snapshot, ``kinematics``)
+    P^c_ab = (1/(A t)) sum_collisions r_a J_b           (interval log, eq. 3.6)
+
+r = centre-of-mass separation r_i - r_j, J = impulse on i (``collisional``). Results:
+the components of P^k (``P_kin_*``), P^c (``P_col_*``) and P = P^k + P^c (``P_*``), and
+
+    p = (P_xx + P_yy) / 2,
+    s_xy = -P_xy, s_yx = -P_yx (the shear stress with the sign the paper reports:
+        positive in a flow with positive shear rate),
+    shear_stress = (s_xy + s_yx) / 2,
+    shear_stress_over_p = shear_stress / p               (the paper's sigma_xy / p),
+    normal_stress_difference = (P_xx - P_yy) / p,
+    antisymmetry = 2 (s_xy - s_yx) / (s_xy + s_yx).
+
+Errors of the ratios: delta method over the per-sample series.
+"""
+
+import attrs
+
+from ..statistics import function_of_means, mean_with_error
+from .base import STRESS, Observable
+from .collisional import collisional_stress
+from .kinematics import kinetic_stress
+
+COMPONENTS = ("xx", "xy", "yx", "yy")
+
+
+def total_components(s):
+    """dict component -> series of the total P, from the kin_*/col_* series of ``s``."""
+    return {c: s["kin_" + ("xy" if c == "yx" else c)] + s["col_" + c] for c in COMPONENTS}
+
+
+@attrs.define(eq=False, slots=False)
+class Stress(Observable):
+    """``slabs``/``local_mean``: the peculiar velocity of the kinetic part (see
+    ``GranularTemperature``)."""
+
+    slabs: int = attrs.field(default=10, converter=int)
+    local_mean: bool = True
+
+    name = "stress"
+    needs = "both"
+
+    def unit(self, key):
+        return "1" if key in ("shear_stress_over_p", "normal_stress_difference",
+                              "antisymmetry") else STRESS
+
+    def sample(self, state):
+        super().sample(state)
+        xx, xy, yy = kinetic_stress(state, self.scene, self.slabs, self.local_mean)
+        self._record(kin_xx=xx, kin_xy=xy, kin_yy=yy)
+
+    def collisions(self, log, duration):
+        super().collisions(log, duration)
+        xx, xy, yx, yy = collisional_stress(log, self.area, duration)
+        self._record(col_xx=xx, col_xy=xy, col_yx=yx, col_yy=yy)
+
+    def result(self, cut="auto"):
+        self._check_samples()
+        c = self.resolve_cut(cut)
+        m = self._means(c)
+        out = {}
+        for k in ("xx", "xy", "yy"):
+            out[f"P_kin_{k}"] = m[f"kin_{k}"]
+        for k in COMPONENTS:
+            out[f"P_col_{k}"] = m[f"col_{k}"]
+        s = self.series()
+        tot = total_components(s)
+        for k in COMPONENTS:
+            out[f"P_{k}"] = mean_with_error(tot[k], c)
+        xx, xy, yx, yy = (tot[k] for k in COMPONENTS)
+        out["p"] = function_of_means(lambda a, d: 0.5 * (a + d), [xx, yy], c)
+        out["s_xy"] = function_of_means(lambda b: -b, [xy], c)
+        out["s_yx"] = function_of_means(lambda b: -b, [yx], c)
+        out["shear_stress"] = function_of_means(lambda b, cc: -0.5 * (b + cc), [xy, yx], c)
+        out["shear_stress_over_p"] = function_of_means(
+            lambda a, b, cc, d: -(b + cc) / (a + d), [xx, xy, yx, yy], c)
+        out["normal_stress_difference"] = function_of_means(
+            lambda a, d: 2.0 * (a - d) / (a + d), [xx, yy], c)
+        out["antisymmetry"] = function_of_means(
+            lambda b, cc: 2.0 * (b - cc) / (b + cc), [xy, yx], c)
+        return out

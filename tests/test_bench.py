@@ -1,0 +1,46 @@
+"""``granflow bench``: one tiny case end to end (JSON keys), and its error exits."""
+
+import json
+
+import pytest
+
+from granflow import bench
+from granflow.cli import main
+
+SPEC_KEYS = {"case", "shape", "aspect", "boundary", "restitution", "area_fraction", "n",
+             "collisions", "wall_s", "collisions_per_s", "peak_memory_mb", "compile_s",
+             "cached_start_s"}
+
+
+def test_tiny_case_prints_one_json_line_with_the_spec_keys(capsys):
+    # the sheared disk case needs no recording loop: one cold compile, about 10 s
+    assert main(["bench", "--json", "--case", "disk-le-e0.8-N1000", "--seconds", "0.2"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 1
+    result = json.loads(lines[0])
+    assert SPEC_KEYS <= set(result)
+    assert result["boundary"] == "lees-edwards" and result["n"] == 1000
+    assert result["collisions"] > 0 and result["collisions_per_s"] > 0
+    assert result["compile_s"] > 0 and result["cached_start_s"] > 0
+    assert result["events_per_collision"] >= 1.0
+    assert 10 < result["peak_memory_mb"] < 10_000
+
+
+def test_case_names_and_boundaries():
+    names = [c["case"] for c in bench.CASES]
+    assert len(names) == len(set(names))
+    assert {c["boundary"] for c in bench.CASES} == {"periodic", "lees-edwards"}
+    assert max(c["n"] for c in bench.CASES) == 1_000_000
+
+
+def test_missing_yardstick_exits_2_with_one_line(monkeypatch, tmp_path, capsys):
+    monkeypatch.setenv("GRANFLOW_YARDSTICK", str(tmp_path / "absent"))
+    assert main(["bench", "--compare-c", "--quick"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "yardstick not found" in err[0]
+
+
+@pytest.mark.parametrize("argv", [["--case", "nope"], ["--seconds", "0"]])
+def test_bad_arguments_exit_2(argv, capsys):
+    assert main(["bench", *argv]) == 2
+    assert capsys.readouterr().err.startswith("granflow: error:")

@@ -1,0 +1,169 @@
+"""The event-driven engine on whole systems (requirement 3 a-c, e, f, h)."""
+
+
+import numpy as np
+import pytest
+
+import granflow as gf
+from granflow.testing import find_overlaps
+
+EPS = np.finfo(float).eps
+
+
+def _scene(shape, e=1.0, boundary=None):
+    return gf.Scene(shape, gf.NormalRestitution(e), boundary or gf.Periodic())
+
+
+def _energy(scene, state):
+    return sum(state.kinetic_energy(scene.shape))
+
+
+def test_sheared_dense_dumbbells_never_overlap():
+    """(a) 216 dumbbells L/D = 1 at area fraction 0.7, e = 0.6, Lees-Edwards rate 1."""
+    scene = _scene(gf.FusedDisks.dumbbell(1.0), 0.6, gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, 216, 0.7, seed=3))
+    for _ in range(4):
+        sim.advance(0.75, record=False)
+        # default tolerance 1e-9 x range: the engine's contacts are within ~5e-13
+        assert find_overlaps(scene, sim.state) == []
+    assert sim.counters["collisions"] > 10_000
+
+
+def _run_collisions(sim, target, chunk):
+    while sim.counters["collisions"] < target:
+        sim.advance(chunk, record=False)
+
+
+def _check_elastic_energy_and_momentum(shape, n, phi, target, chunk):
+    scene = _scene(shape)
+    state = gf.initial_state(scene, n, phi, seed=7)
+    sim = gf.Simulation(scene, state)
+    e0 = _energy(scene, sim.state)
+    p0 = sim.state.velocities.sum(axis=0) * shape.mass
+    _run_collisions(sim, target, chunk)
+    c = sim.counters["collisions"]
+    st = sim.state
+    # (b) each elastic collision changes the pair's energy by a few roundings of its
+    # size (~2 E / n); they add as a random walk, so after c collisions the relative
+    # drift is ~ 10 EPS sqrt(c) / n << 1e-10 (1e-10 is the requirement)
+    assert abs(_energy(scene, st) - e0) <= 1e-10 * e0
+    # (c) v_i += P/m, v_j -= P/m: each collision leaves at most 2 roundings of
+    # ~EPS |v|max per component in the total; worst case linear in c
+    vmax = float(np.abs(st.velocities).max())
+    p1 = st.velocities.sum(axis=0) * shape.mass
+    assert np.all(np.abs(p1 - p0) <= 4.0 * c * EPS * vmax * shape.mass + 1e-300)
+    return c
+
+
+def test_elastic_disks_conserve_energy_and_momentum_1e6_collisions():
+    c = _check_elastic_energy_and_momentum(gf.Disk(), 100, 0.4, 1_000_000, 200.0)
+    assert c >= 1_000_000
+
+
+@pytest.mark.slow
+def test_elastic_dumbbells_conserve_energy_and_momentum_1e6_collisions():
+    c = _check_elastic_energy_and_momentum(gf.FusedDisks.dumbbell(1.0), 100, 0.4,
+                                           1_000_000, 200.0)
+    assert c >= 1_000_000
+
+
+def test_elastic_dumbbells_conserve_energy_short():
+    _check_elastic_energy_and_momentum(gf.FusedDisks.dumbbell(0.5), 64, 0.5, 50_000, 20.0)
+
+
+def test_lees_edwards_conserves_y_momentum():
+    """(c) under shear only v_x jumps at the y boundary: total p_y is conserved."""
+    scene = _scene(gf.FusedDisks.dumbbell(1.0), 0.8, gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, 100, 0.4, seed=2))
+    py0 = sim.state.velocities[:, 1].sum()
+    sim.advance(5.0, record=False)
+    c = sim.counters["collisions"]
+    vmax = float(np.abs(sim.state.velocities[:, 1]).max())
+    assert c > 1000
+    assert abs(sim.state.velocities[:, 1].sum() - py0) <= 4.0 * c * EPS * vmax
+
+
+@pytest.mark.parametrize("shape", [gf.Disk(), gf.FusedDisks.dumbbell(1.0)],
+                         ids=["disk", "dumbbell"])
+def test_energy_lost_log_matches_kinetic_energy_drop(shape):
+    """(f) sum of CollisionLog.energy_lost == drop of kinetic energy (inelastic)."""
+    scene = _scene(shape, 0.8)
+    sim = gf.Simulation(scene, gf.initial_state(scene, 100, 0.3, seed=4))
+    e0 = _energy(scene, sim.state)
+    log = sim.advance(12.0)
+    e1 = _energy(scene, sim.state)
+    assert len(log) > 300 and np.all(log.energy_lost >= 0.0)
+    # each collision's energy (~ 2 e0 / n) is rounded a few times both in the record and
+    # in the velocities: 10 EPS x (2 e0 / n) per collision, linear worst case
+    tol = 10.0 * EPS * len(log) * 2.0 * e0 / 100 + 10.0 * EPS * e0
+    assert abs(log.energy_lost.sum() - (e0 - e1)) <= tol
+    assert abs(sim.energy_lost - (e0 - e1)) <= tol
+    assert e0 - e1 > 0.05 * e0  # the run really dissipated
+
+
+def test_log_is_physical():
+    scene = _scene(gf.Disk(), 1.0)
+    sim = gf.Simulation(scene, gf.initial_state(scene, 100, 0.3, seed=1))
+    log = sim.advance(2.0)
+    assert len(log) > 100
+    assert np.all(np.diff(log.time) >= 0.0) and log.time[0] > 0.0 and log.time[-1] <= 2.0
+    # disks touch at centre distance D (the kernel's contact tolerance is ~1e-12)
+    assert np.allclose(np.hypot(*log.separation.T), 1.0, atol=1e-9)
+    # repulsive impulses along the separation
+    assert np.all(np.einsum("ij,ij->i", log.separation, log.impulse) > 0.0)
+    cross = log.separation[:, 0] * log.impulse[:, 1] - log.separation[:, 1] * log.impulse[:, 0]
+    assert np.all(np.abs(cross) <= 1e-12 * np.hypot(*log.impulse.T))
+    assert np.all(log.energy_lost == 0.0)
+
+
+def test_aspect_zero_dumbbell_follows_disk_trajectory():
+    """(e) aspect 0: both disks of the dumbbell coincide, the kernels reduce to the disk's
+    (rotations of the zero offset vanish exactly), so trajectories agree to rounding.
+
+    Torques ca x P are rounding-level (~1e-17) for central contacts; hard disks amplify
+    perturbations by ~e per collision, so after ~2 collisions per body a 1e-17 seed
+    stays below 1e-9 (the tolerance)."""
+    disk_scene = _scene(gf.Disk())
+    db_scene = _scene(gf.FusedDisks.dumbbell(0.0))
+    state = gf.initial_state(disk_scene, 64, 0.3, seed=9)
+    a = gf.Simulation(disk_scene, state)
+    b = gf.Simulation(db_scene, state)
+    la, lb = a.advance(1.5), b.advance(1.5)
+    assert len(la) > 50
+    assert len(la) == len(lb)
+    assert np.array_equal(la.i, lb.i) and np.array_equal(la.j, lb.j)
+    assert np.allclose(la.time, lb.time, rtol=0.0, atol=1e-9)
+    sa, sb = a.state, b.state
+    assert np.allclose(sa.positions, sb.positions, rtol=0.0, atol=1e-9)
+    assert np.allclose(sa.velocities, sb.velocities, rtol=0.0, atol=1e-9)
+
+
+def test_advance_is_exact_in_time_and_record_false_returns_none():
+    """(h)"""
+    scene = _scene(gf.Disk(), 0.9)
+    sim = gf.Simulation(scene, gf.initial_state(scene, 50, 0.3, seed=1))
+    assert sim.advance(0.3, record=False) is None
+    log = sim.advance(0.7)
+    assert isinstance(log, gf.CollisionLog)
+    assert np.all((log.time > 0.3) & (log.time <= 1.0))
+    assert sim.time == 0.3 + 0.7 and sim.state.time == 0.3 + 0.7
+    assert len(sim.advance(0.0)) == 0 and sim.time == 1.0
+    t = sim.time
+    for d in (1e-3, 0.25, 2.0):
+        sim.advance(d, record=False)
+        t += d
+        assert sim.time == t
+    with pytest.raises(gf.ParameterError):
+        sim.advance(-1.0)
+
+
+def test_free_flight_positions_exact():
+    """Two disks that never meet: after advance(d) every position is x0 + v d (mod box)."""
+    pos = [[1.0, 1.0], [5.0, 5.0]]
+    vel = [[0.3, 0.0], [-0.3, 0.0]]
+    state = gf.State(pos, vel, np.zeros(2), np.zeros(2), [10.0, 10.0])
+    sim = gf.Simulation(_scene(gf.Disk()), state)
+    log = sim.advance(25.0)
+    assert len(log) == 0
+    expect = (np.array(pos) + 25.0 * np.array(vel)) % 10.0
+    assert np.allclose(sim.state.positions, expect, rtol=0.0, atol=1e-12)

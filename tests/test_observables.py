@@ -1,0 +1,455 @@
+"""granflow.observables: each observable on hand-built states and logs with known
+answers, the HDF5 output, the power-law fits, and one run of the real engine.
+
+Exact answers are compared to rounding (rel 1e-12); random inputs use fixed seeds and
+bounds derived from the sampling distribution (stated at each assertion).
+"""
+
+import math
+
+import h5py
+import numpy as np
+import pytest
+
+import granflow as gf
+import granflow.observables as obs
+from granflow.observables import collisional, kinematics
+
+
+def sheared_scene(e=0.8, shape=None, rate=1.0):
+    shape = gf.FusedDisks.dumbbell(1.0) if shape is None else shape
+    boundary = gf.LeesEdwards(rate) if rate else gf.Periodic()
+    return gf.Scene(shape, gf.NormalRestitution(e), boundary)
+
+
+def make_state(positions, velocities=None, angles=None, omegas=None, box=(20.0, 20.0),
+               time=0.0):
+    n = len(positions)
+    return gf.State(positions,
+                    np.zeros((n, 2)) if velocities is None else velocities,
+                    np.zeros(n) if angles is None else angles,
+                    np.zeros(n) if omegas is None else omegas, box, time)
+
+
+def make_log(times, i, j, impulse, separation, energy_lost=None, contact=None):
+    k = len(times)
+    return gf.CollisionLog(
+        np.asarray(times, float), np.asarray(i, np.int64), np.asarray(j, np.int64),
+        np.asarray(impulse, float).reshape(k, 2), np.asarray(separation, float).reshape(k, 2),
+        np.zeros((k, 2)) if contact is None else np.asarray(contact, float),
+        np.zeros(k) if energy_lost is None else np.asarray(energy_lost, float))
+
+
+def feed(observable, scene, states, logs=None, duration=1.0):
+    """Drive the protocol by hand: start on states[0], then (log, state) per interval."""
+    observable.start(scene, states[0])
+    for k, state in enumerate(states[1:]):
+        if observable.needs != "snapshots":
+            observable.collisions(logs[k] if logs else gf.CollisionLog(), duration)
+        if observable.needs != "log":
+            observable.sample(state)
+    return observable
+
+
+def fluctuation_field(rng, y, ly, slabs, scale=1.0):
+    """Random values with exactly zero mean in every slab, and the slab index."""
+    b = kinematics.slab_index(y, ly, slabs)
+    f = rng.normal(scale=scale, size=len(y))
+    f -= (np.bincount(b, weights=f, minlength=slabs) / np.bincount(b, minlength=slabs))[b]
+    return f, b
+
+
+# -- orientational order ---------------------------------------------------------------
+
+@pytest.mark.parametrize("angle", [0.3, -1.2, 0.3 + math.pi, 0.5 * math.pi])
+def test_aligned_bodies_have_s_one_and_their_angle(angle):
+    n = 50
+    st = make_state(np.zeros((n, 2)), angles=np.full(n, angle))
+    o = feed(obs.OrientationalOrder(), sheared_scene(), [st, st, st])
+    r = o.result(cut=0)
+    assert r["S"].value == pytest.approx(1.0, abs=1e-12)
+    assert r["S"].error == pytest.approx(0.0, abs=1e-12)
+    expected = (angle + 0.5 * math.pi) % math.pi - 0.5 * math.pi   # into [-pi/2, pi/2)
+    if expected <= -0.5 * math.pi + 1e-12:
+        expected += math.pi                                          # (-pi/2, pi/2]
+    assert r["theta_p"].value == pytest.approx(expected, abs=1e-12)
+    assert -0.5 * math.pi < r["theta_p"].value <= 0.5 * math.pi
+    h = o.histograms(cut=0)["P_theta"]
+    assert np.sum(h.density * np.diff(h.edges)) == pytest.approx(1.0)
+    assert np.count_nonzero(h.density) == 1        # all in the bin of theta mod pi
+
+
+def test_isotropic_orientations_give_s_of_order_one_over_sqrt_n():
+    rng = np.random.default_rng(7)
+    n, snaps = 216, 400
+    states = [make_state(np.zeros((n, 2)), angles=rng.uniform(0, 2 * math.pi, n))
+              for _ in range(snaps + 1)]
+    o = feed(obs.OrientationalOrder(), sheared_scene(), states)
+    r = o.result(cut=0)
+    # one snapshot: N S^2 is exponential (S is Rayleigh with sigma^2 = 1 / (2N)), mean
+    # sqrt(pi / (4N)) = 0.060 and sd sqrt((4 - pi) / (4N)) = 0.032; over 400 snapshots
+    # the mean of S_snapshot is known to 0.0016: 4 sd is 0.0063.
+    assert r["S_snapshot"].value == pytest.approx(math.sqrt(math.pi / (4 * n)), abs=0.0065)
+    # S of the averaged Q (400 N = 86400 independent angles): P(S > s) = exp(-400 N s^2),
+    # so S > sqrt(ln(1e6) / (400 N)) = 0.0127 happens with probability 1e-6.
+    assert r["S"].value < math.sqrt(math.log(1e6) / (snaps * n))
+    # P(theta) is flat: each of 36 bins holds ~2400 angles, density 1/pi with rel sd 2 %
+    h = o.histograms(cut=0)["P_theta"]
+    assert np.all(np.abs(h.density * math.pi - 1.0) < 5 * h.error * math.pi + 1e-12)
+    assert np.all(np.abs(h.density * math.pi - 1.0) < 0.12)
+
+
+def test_order_of_a_von_mises_distribution_and_its_fourier_fit():
+    from scipy.special import i0, i1, iv
+    rng = np.random.default_rng(3)
+    n, snaps, kappa, tp = 300, 100, 1.5, 0.4
+    # 2 (theta - tp) ~ von Mises(kappa): <cos 2(theta - tp)> = I1(kappa) / I0(kappa)
+    states = [make_state(np.zeros((n, 2)),
+                         angles=tp + 0.5 * rng.vonmises(0.0, kappa, n)
+                         + math.pi * rng.integers(0, 2, n))      # head-tail flips
+              for _ in range(snaps + 1)]
+    o = feed(obs.OrientationalOrder(), sheared_scene(), states)
+    r = o.result(cut=0)
+    s_exact = i1(kappa) / i0(kappa)
+    assert abs(r["S"].value - s_exact) < 4 * r["S"].error
+    assert abs(r["theta_p"].value - tp) < 4 * r["theta_p"].error
+    assert r["S"].error < 0.01                      # 30000 angles: sd ~ 0.004
+    h = o.histograms(cut=0)["P_theta"]
+    fit = o.fourier_fit(h.centres, cut=0)
+    assert np.trapezoid(o.fourier_fit(np.linspace(-math.pi / 2, math.pi / 2, 2001)),
+                        dx=math.pi / 2000) == pytest.approx(1.0, rel=1e-6)
+    # the exact density is (1/pi) exp(kappa cos 2(theta - tp)) / I0(kappa); the two-term
+    # series lacks its harmonics k >= 2, (2/pi) (I_k / I0) cos 2k(theta - tp)
+    c = h.centres - tp
+    exact = np.exp(kappa * np.cos(2 * c)) / (math.pi * i0(kappa))
+    higher = sum(2 / math.pi * iv(k, kappa) / i0(kappa) * np.cos(2 * k * c)
+                 for k in range(2, 12))
+    # per-bin sd of the density (30000 angles, 36 bins) is <= 0.013 (the reported error);
+    # bin averaging of a curve of curvature <= 4 kappa e^kappa p changes it by <= 0.01
+    tol = 5 * h.error + 0.015
+    assert np.all(np.abs(h.density - exact) < tol)
+    assert np.all(np.abs(h.density - fit - higher) < tol + 0.03)   # + fit's S, theta_p error
+    assert np.max(np.abs(h.density - fit)) > 0.1     # the harmonics are really there
+
+
+# -- temperatures ----------------------------------------------------------------------
+
+def test_temperatures_of_a_hand_made_field_remove_the_linear_profile_exactly():
+    rng = np.random.default_rng(1)
+    n, box, slabs, rate = 400, (20.0, 30.0), 10, 1.7
+    shape = gf.FusedDisks.dumbbell(1.0, mass=2.0)
+    scene = sheared_scene(shape=shape, rate=rate)
+    pos = rng.uniform(0, 1, (n, 2)) * box
+    fx, b = fluctuation_field(rng, pos[:, 1], box[1], slabs)
+    fy, _ = fluctuation_field(rng, pos[:, 1], box[1], slabs, scale=0.7)
+    offsets = rng.normal(size=(slabs, 2))          # slab-wise mean flow on top of shear
+    v = np.column_stack([rate * (pos[:, 1] - box[1] / 2) + offsets[b, 0] + fx,
+                         offsets[b, 1] + fy])
+    h = rng.normal(scale=2.0, size=n)
+    w = 0.3 + h - h.mean()
+    st = make_state(pos, v, omegas=w, box=box)
+    tx, ty, tw = kinematics.temperatures(st, scene, slabs)
+    dof = n - slabs                                  # every slab is occupied
+    assert tx == pytest.approx(2.0 * np.sum(fx ** 2) / dof, rel=1e-12)
+    assert ty == pytest.approx(2.0 * np.sum(fy ** 2) / dof, rel=1e-12)
+    assert tw == pytest.approx(shape.moment_of_inertia * np.sum((h - h.mean()) ** 2) / (n - 1),
+                               rel=1e-12)
+    o = feed(obs.GranularTemperature(slabs=slabs), scene, [st, st])
+    r = o.result(cut=0)
+    assert r["T"].value == pytest.approx((tx + ty + tw) / 3, rel=1e-12)
+    assert r["T_x_over_T"].value == pytest.approx(3 * tx / (tx + ty + tw), rel=1e-9)
+    # without the local mean only the imposed profile is removed: the slab offsets heat
+    tx0, _, _ = kinematics.temperatures(st, scene, slabs, local_mean=False)
+    assert tx0 == pytest.approx(2.0 * np.sum((offsets[b, 0] + fx) ** 2) / n, rel=1e-12)
+
+
+def test_disks_have_two_degrees_of_freedom():
+    rng = np.random.default_rng(2)
+    n = 100
+    scene = sheared_scene(shape=gf.Disk(), rate=0.0)
+    pos = rng.uniform(0, 10, (n, 2))
+    st = make_state(pos, rng.normal(size=(n, 2)), omegas=rng.normal(size=n), box=(10, 10))
+    o = feed(obs.GranularTemperature(local_mean=False), scene, [st, st])
+    r = o.result(cut=0)
+    assert r["T"].value == pytest.approx(0.5 * (r["T_x"].value + r["T_y"].value))
+
+
+def test_velocity_distribution_moments_of_gaussian_and_uniform_fields():
+    rng = np.random.default_rng(4)
+    n, snaps, box = 500, 40, (30.0, 30.0)
+    scene = sheared_scene()
+
+    def states(draw):
+        out = []
+        for _ in range(snaps + 1):
+            pos = rng.uniform(0, 1, (n, 2)) * box
+            v = draw((n, 2))
+            v[:, 0] += pos[:, 1] - box[1] / 2
+            out.append(make_state(pos, v, omegas=draw(n), box=box))
+        return out
+
+    g = feed(obs.VelocityDistribution(), scene, states(lambda s: rng.normal(size=s)))
+    r = g.result(cut=0)
+    total = n * snaps
+    for c in "xyw":
+        # Gaussian: sd of the sample skewness sqrt(6 / N_tot) = 0.017, of the excess
+        # kurtosis sqrt(24 / N_tot) = 0.035 (N_tot = 20000); 5 sd bounds
+        assert abs(r[f"skewness_{c}"].value) < 5 * math.sqrt(6 / total)
+        assert abs(r[f"kurtosis_{c}"].value) < 5 * math.sqrt(24 / total)
+        # the error from 40 snapshots is itself uncertain by ~50 % (10 blocks); it must
+        # be of the order of sqrt(24 / N_tot), not of one snapshot's sqrt(24 / n) = 0.22
+        assert 0.3 * math.sqrt(24 / total) < r[f"kurtosis_{c}"].error < 3 * math.sqrt(24 / total)
+        hist = g.histograms(cut=0)[f"f_{c}"]
+        pdf = np.exp(-hist.centres ** 2 / 2) / math.sqrt(2 * math.pi)
+        assert np.max(np.abs(hist.density - pdf)) < 0.03     # bins of 0.25: sd <= 0.018
+    uniform = states(lambda s: rng.uniform(-1, 1, s))
+    u = feed(obs.VelocityDistribution(local_mean=False), scene, uniform)
+    ru = u.result(cut=0)
+    # uniform: excess kurtosis -1.2 (sd of the estimate ~ sqrt(0.23 / N_tot) = 0.003);
+    # omega' about the snapshot mean of N values: -1.2 (1 - 2 / N) to O(1 / N^2)
+    assert ru["kurtosis_x"].value == pytest.approx(-1.2, abs=0.015)
+    assert ru["kurtosis_w"].value == pytest.approx(-1.2 * (1 - 2 / n), abs=0.015)
+    # slab means of ~50 bodies pull a non-Gaussian kurtosis to the Gaussian by ~2 / n_b
+    rl = feed(obs.VelocityDistribution(), scene, uniform).result(cut=0)
+    assert rl["kurtosis_x"].value == pytest.approx(-1.2 * (1 - 2 * 10 / n), abs=0.015)
+
+
+# -- log observables -------------------------------------------------------------------
+
+def test_collision_frequency_from_a_synthetic_log():
+    n = 10
+    st = make_state(np.random.default_rng(0).uniform(0, 20, (n, 2)))
+    logs = [make_log(np.linspace(0.1, 1.9, k), np.zeros(k), np.ones(k), np.zeros((k, 2)),
+                     np.zeros((k, 2))) for k in (7, 9)]
+    o = feed(obs.CollisionFrequency(), sheared_scene(), [st, st, st], logs, duration=2.0)
+    np.testing.assert_allclose(o.series()["nu"], [2 * 7 / (n * 2.0), 2 * 9 / (n * 2.0)])
+    assert o.result(cut=0)["nu"].value == pytest.approx(0.8)
+    np.testing.assert_allclose(o.times(), [2.0, 4.0])
+
+
+def test_stress_from_a_synthetic_log_and_a_hand_made_state():
+    rng = np.random.default_rng(6)
+    n, box, slabs, dt = 200, (10.0, 12.0), 10, 0.5
+    area = box[0] * box[1]
+    scene = sheared_scene()
+    pos = rng.uniform(0, 1, (n, 2)) * box
+    fx, _ = fluctuation_field(rng, pos[:, 1], box[1], slabs)
+    fy, _ = fluctuation_field(rng, pos[:, 1], box[1], slabs)
+    v = np.column_stack([pos[:, 1] - box[1] / 2 + fx, fy])
+    st = make_state(pos, v, box=box)
+    sep = np.array([[1.0, 0.2], [-0.3, 0.9], [0.5, -0.5]])
+    imp = np.array([[2.0, 0.1], [-0.4, 1.5], [0.7, -0.9]])
+    log = make_log([0.1, 0.2, 0.3], [0, 1, 2], [3, 4, 5], imp, sep, [0.1, 0.2, 0.3])
+    o = feed(obs.Stress(slabs=slabs), scene, [st, st], [log], duration=dt)
+    r = o.result(cut=0)
+    col = {ab: np.sum(sep[:, "xy".index(ab[0])] * imp[:, "xy".index(ab[1])]) / (area * dt)
+           for ab in ("xx", "xy", "yx", "yy")}
+    f = n / (n - slabs) / area
+    kin = {"xx": f * np.sum(fx * fx), "xy": f * np.sum(fx * fy), "yy": f * np.sum(fy * fy)}
+    for ab in ("xx", "xy", "yx", "yy"):
+        assert r[f"P_col_{ab}"].value == pytest.approx(col[ab], rel=1e-12)
+        total = col[ab] + kin["xy" if ab == "yx" else ab]
+        assert r[f"P_{ab}"].value == pytest.approx(total, rel=1e-12)
+    p = 0.5 * (r["P_xx"].value + r["P_yy"].value)
+    assert r["p"].value == pytest.approx(p, rel=1e-9)
+    assert r["s_xy"].value == pytest.approx(-r["P_xy"].value, rel=1e-9)
+    assert r["shear_stress_over_p"].value == pytest.approx(
+        -0.5 * (r["P_xy"].value + r["P_yx"].value) / p, rel=1e-9)
+    assert r["normal_stress_difference"].value == pytest.approx(
+        (r["P_xx"].value - r["P_yy"].value) / p, rel=1e-9)
+    sxy, syx = -r["P_xy"].value, -r["P_yx"].value
+    assert r["antisymmetry"].value == pytest.approx(2 * (sxy - syx) / (sxy + syx), rel=1e-9)
+    # the synthetic log is not symmetric: xy and yx differ
+    assert abs(col["xy"] - col["yx"]) > 0.1 * abs(col["xy"])
+
+
+def test_dissipation_and_energy_balance_from_synthetic_data():
+    n, box, dt = 20, (10.0, 10.0), 2.0
+    area = 100.0
+    pos = np.column_stack([np.linspace(0.25, 9.75, n), np.linspace(0.25, 9.75, n)])
+    v = np.zeros((n, 2))
+    v[:, 0] = pos[:, 1] - 5.0                     # exactly the shear profile: P^k = 0
+    st = make_state(pos, v, box=box)
+    sep = np.array([[0.1, 1.0], [0.2, -1.0]])
+    imp = np.array([[-3.0, 0.5], [1.0, 0.2]])    # r_y J_x = -3 and -1: P^c_yx = -4/(A t)
+    loss = np.array([1.5, 2.5])
+    log = make_log([0.5, 1.0], [0, 1], [2, 3], imp, sep, loss)
+    d = feed(obs.Dissipation(), sheared_scene(), [st, st], [log], duration=dt)
+    assert d.result(cut=0)["Gamma"].value == pytest.approx(4.0 / (area * dt))
+    e = feed(obs.EnergyBalance(), sheared_scene(), [st, st], [log], duration=dt)
+    r = e.result(cut=0)
+    assert r["shear_work"].value == pytest.approx(4.0 / (area * dt))
+    assert r["ratio"].value == pytest.approx(1.0)
+    for scene in (sheared_scene(rate=0.0), sheared_scene(e=1.0)):   # undefined: nan
+        e = feed(obs.EnergyBalance(), scene, [st, st], [log], duration=dt)
+        assert math.isnan(e.result(cut=0)["ratio"].value)
+
+
+def test_heights_at_collisions_replay_the_free_flight_exactly():
+    box = (10.0, 10.0)
+    pos = np.array([[1.0, 9.0], [2.0, 5.0], [3.0, 1.0]])
+    v = np.array([[0.0, 1.0], [0.0, -0.5], [0.0, 0.25]])
+    st = make_state(pos, v, box=box, time=10.0)
+    mass = 2.0
+    # t = 11: 0 and 1 collide, impulse on 0 (0, 4): dv_y(0) = +2, dv_y(1) = -2
+    # t = 13: 2 and 0 collide, impulse on 2 (0, -1): dv_y(2) = -0.5, dv_y(0) = +0.5
+    log = make_log([11.0, 13.0], [0, 2], [1, 0], [[0, 4.0], [0, -1.0]], np.zeros((2, 2)))
+    yi, yj = collisional.heights_at_collisions(st, log, mass)
+    y0_11 = 9.0 + 1.0 * 1.0
+    y1_11 = 5.0 - 0.5 * 1.0
+    y2_13 = 1.0 + 0.25 * 3.0
+    y0_13 = 9.0 + 1.0 * 3.0 + 2.0 * 2.0              # sped up by 2 at t = 11
+    np.testing.assert_allclose(yi, np.mod([y0_11, y2_13], 10.0), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(yj, np.mod([y1_11, y0_13], 10.0), rtol=0, atol=1e-12)
+    with pytest.raises(ValueError):                  # a log older than the start state
+        collisional.heights_at_collisions(make_state(pos, v, box=box, time=12.0), log, mass)
+
+
+def test_profiles_sum_to_the_box_values():
+    rng = np.random.default_rng(10)
+    n, box, slabs, dt = 300, (15.0, 20.0), 10, 1.0
+    scene = sheared_scene()
+    states, logs = [], []
+    for k in range(6):
+        pos = rng.uniform(0, 1, (n, 2)) * box
+        v = rng.normal(size=(n, 2))
+        v[:, 0] += pos[:, 1] - box[1] / 2
+        states.append(make_state(pos, v, omegas=rng.normal(size=n), box=box, time=k * dt))
+        m = 50
+        logs.append(make_log(np.sort(rng.uniform(k * dt, (k + 1) * dt, m)),
+                             rng.integers(0, n, m), rng.integers(0, n, m),
+                             rng.normal(size=(m, 2)), rng.normal(size=(m, 2))))
+    p = feed(obs.Profiles(slabs=slabs), scene, states, logs[:-1], duration=dt)
+    s = feed(obs.Stress(slabs=slabs), scene, states, logs[:-1], duration=dt)
+    rp = p.result(cut=0)
+    area_fraction = n * scene.shape.area / (box[0] * box[1])
+    assert rp["area_fraction"].value.mean() == pytest.approx(area_fraction, rel=1e-12)
+    np.testing.assert_allclose(rp["y"].value, (np.arange(slabs) + 0.5) * 2.0)
+    # collisional part: each collision split over two slabs, so the slab mean is exact
+    for ab in ("xx", "xy", "yx", "yy"):
+        sp = p.series()[f"c{ab}"].mean(axis=1)
+        np.testing.assert_allclose(sp, s.series()[f"col_{ab}"], rtol=1e-12, atol=1e-15)
+    # slab-summed kinetic sums and degrees of freedom give the box temperature
+    ser = p.series()
+    tx_box = feed(obs.GranularTemperature(slabs=slabs), scene, states).series()["T_x"]
+    np.testing.assert_allclose(ser["kxx"].sum(axis=1) / ser["dof"].sum(axis=1), tx_box,
+                               rtol=1e-12)
+    assert rp["v_x"].value.shape == (slabs,)
+    assert np.all(np.isfinite(rp["T"].error))
+
+
+# -- protocol, output, fits ------------------------------------------------------------
+
+def test_protocol_and_serialisation():
+    o = obs.GranularTemperature(slabs=5)
+    with pytest.raises(RuntimeError):
+        o.sample(make_state(np.zeros((3, 2))))
+    o.start(sheared_scene(), make_state(np.zeros((3, 2))))
+    with pytest.raises(RuntimeError):
+        o.result()                                      # no sample yet
+    back = obs.from_dict(o.to_dict())
+    assert type(back) is obs.GranularTemperature and back.slabs == 5 and back.local_mean
+    names = [x.name for x in obs.paper()]
+    assert len(set(names)) == len(names) == 10
+    assert obs.paper()[0] is not obs.paper()[0]         # a fresh list each time
+    with pytest.raises(ValueError):
+        obs.from_dict({"type": "NoSuchThing"})
+
+
+def test_to_hdf5_writes_series_results_and_units(tmp_path):
+    rng = np.random.default_rng(12)
+    n = 40
+    states = [make_state(rng.uniform(0, 20, (n, 2)), rng.normal(size=(n, 2)),
+                         rng.uniform(0, 6, n), rng.normal(size=n), time=k)
+              for k in range(30)]
+    scene = sheared_scene()
+    t = feed(obs.GranularTemperature(), scene, states)
+    order = feed(obs.OrientationalOrder(bins=12), scene, states)
+    with h5py.File(tmp_path / "o.h5", "w") as f:
+        t.to_hdf5(f.create_group("temperature"), cut=3)
+        order.to_hdf5(f.create_group("order"), cut=3)
+    with h5py.File(tmp_path / "o.h5", "r") as f:
+        g = f["temperature"]
+        assert g.attrs["observable"] == "GranularTemperature" and g.attrs["slabs"] == 10
+        np.testing.assert_array_equal(g["series/T"][()], t.series()["T"])
+        assert g["series/T"].attrs["units"] == "m D^2 / tau^2"
+        est = t.result(3)["T"]
+        assert g["results/T"][()] == est.value
+        assert g["results/T"].attrs["error"] == est.error
+        assert g["results/T"].attrs["cut"] == 3
+        np.testing.assert_array_equal(g["time"][()], np.arange(1, 30))
+        assert f["order/histograms/P_theta/density"].shape == (12,)
+        assert f["order/results/theta_p"].attrs["units"] == "rad"
+
+
+def test_power_law_fits_recover_exact_parameters():
+    aspects = np.array([0.25, 0.5, 0.75, 1.0])
+    fit = obs.fit_aspect(aspects, 0.4 * aspects ** 0.7)
+    assert fit.prefactor == pytest.approx(0.4, rel=1e-8)
+    assert fit.exponent == pytest.approx(0.7, rel=1e-8)
+    assert fit.deviation == pytest.approx(0.0, abs=1e-8)
+    e = np.array([0.95, 0.9, 0.8, 0.7, 0.6])
+    s = 0.9 * (1 - e ** 2) ** 0.5
+    noisy = s * (1 + np.array([0.02, -0.01, 0.03, -0.02, 0.01]))
+    fe = obs.fit_restitution(e, noisy)
+    assert fe.exponent == pytest.approx(0.5, abs=0.05)
+    expected_e = math.sqrt(np.sum((noisy - fe(1 - e ** 2)) ** 2) / np.sum(noisy))   # eq. 3.5
+    assert fe.deviation == pytest.approx(expected_e, rel=1e-12)
+    assert 0 < fe.deviation < 0.02
+    with pytest.raises(ValueError):
+        obs.fit_restitution([1.0, 0.9], [0.0, 0.1])      # e = 1: x = 0, no power law
+
+
+# -- the real engine -------------------------------------------------------------------
+
+@pytest.mark.slow
+def test_sheared_dumbbells_satisfy_the_energy_balance():
+    scene = gf.Scene(gf.FusedDisks.dumbbell(1.0), gf.NormalRestitution(0.8),
+                     gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, 216, 0.5, seed=1))
+    sim.advance(20.0, record=False)                    # warm-up: 20 strain
+    # first intervals by hand, to check the height replay against the engine
+    start = sim.state
+    log = sim.advance(0.5)
+    end = sim.state
+    yi, yj = collisional.heights_at_collisions(start, log, scene.shape.mass)
+    last = {}
+    for k in range(len(log)):                          # each body's last collision
+        last[log.i[k]] = (log.time[k], yi[k])
+        last[log.j[k]] = (log.time[k], yj[k])
+    b = np.array(list(last))
+    tc, yc = np.array(list(last.values())).T
+    replay = np.mod(yc + end.velocities[b, 1] * (end.time - tc), end.box[1])
+    diff = np.abs(replay - end.positions[b, 1])
+    diff = np.minimum(diff, end.box[1] - diff)
+    assert diff.max() < 1e-8                           # rounding over ~10 collisions
+
+    observables = obs.paper()
+    obs.observe(sim, observables, duration=60.0, every=0.5)
+    res = obs.collect(observables)
+    bal = res["energy_balance"]["ratio"]
+    # the engine satisfies the balance to ~0.2 %; the estimate's own error is ~0.6 %
+    assert abs(bal.value - 1.0) < 4.0 * bal.error
+    assert abs(bal.value - 1.0) < 0.03
+    assert 0.0 < bal.error < 0.03
+    st = res["stress"]
+    assert st["s_xy"].value > 0 and st["P_xy"].value < 0    # the sign convention
+    assert abs(st["antisymmetry"].value) < 4 * st["antisymmetry"].error + 0.01
+    order = res["order"]
+    # dumbbells align between the flow direction and the extensional axis (pi/4)
+    assert 0.05 < order["S"].value < 0.6
+    assert 0.0 < order["theta_p"].value < math.pi / 4
+    w = res["angular_velocity"]["omega"].value
+    assert -0.6 < w < 0.0                              # the paper: about -0.5 or weaker
+    prof = res["profiles"]
+    y = prof["y"].value - end.box[1] / 2
+    # the lab-frame velocity profile is the imposed one, v_x = y - ly/2 (range +-13 here),
+    # up to a slow box-scale secondary flow: deviations up to 0.54 were seen over 60
+    # strain (seed 5), outlasting the run, so the bound is 10 % of the range, not errors
+    assert np.max(np.abs(prof["v_x"].value - y)) < 0.1 * end.box[1] / 2
+    assert np.polyfit(y, prof["v_x"].value, 1)[0] == pytest.approx(1.0, abs=0.1)
+    summary = {f"{name}.{k}": res[name][k] for name, k in [
+        ("order", "S"), ("order", "theta_p"), ("temperature", "T"),
+        ("collision_frequency", "nu"), ("stress", "p"), ("stress", "shear_stress_over_p"),
+        ("angular_velocity", "omega"), ("energy_balance", "ratio")]}
+    print("\n" + "\n".join(f"{k} = {v}" for k, v in summary.items()))
