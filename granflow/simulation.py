@@ -25,6 +25,21 @@ class Simulation:
         self.integrator = integrator
         self.engine = integrator.bind(scene, state)
 
+    @classmethod
+    def from_checkpoint(cls, scene, checkpoint, integrator=None):
+        """A Simulation continuing bit for bit from ``sim.checkpoint()`` output."""
+        integrator = EventDriven() if integrator is None else integrator
+        sim = cls.__new__(cls)
+        sim.scene = scene
+        sim.integrator = integrator
+        sim.engine = integrator.restore(scene, checkpoint)
+        return sim
+
+    def checkpoint(self):
+        """dict of numpy arrays from which ``Simulation.from_checkpoint`` continues
+        exactly (see ``Integrator``)."""
+        return self.engine.checkpoint()
+
     @property
     def state(self):
         """A copy of the current state (every body synchronised to the current time)."""

@@ -167,3 +167,30 @@ def test_free_flight_positions_exact():
     assert len(log) == 0
     expect = (np.array(pos) + 25.0 * np.array(vel)) % 10.0
     assert np.allclose(sim.state.positions, expect, rtol=0.0, atol=1e-12)
+
+
+def test_checkpoint_restart_is_bit_for_bit():
+    # restoring the calendar, cells and clocks (not re-predicting) makes the continuation
+    # identical to the last bit: any difference would show in the collision times
+    scene = gf.Scene(gf.FusedDisks.dumbbell(1.0), gf.NormalRestitution(0.8),
+                     gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, 216, 0.5, seed=4))
+    sim.advance(2.3)
+    saved = sim.checkpoint()
+    first = sim.advance(3.0)
+    again = gf.Simulation.from_checkpoint(scene, saved)
+    second = again.advance(3.0)
+    assert len(first) > 1000
+    np.testing.assert_array_equal(first.time, second.time)
+    np.testing.assert_array_equal(first.impulse, second.impulse)
+    np.testing.assert_array_equal(sim.state.positions, again.state.positions)
+
+
+def test_checkpoint_from_another_scene_is_refused():
+    scene = gf.Scene(gf.FusedDisks.dumbbell(1.0), gf.NormalRestitution(0.8),
+                     gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, 216, 0.5, seed=4))
+    other = gf.Scene(gf.FusedDisks.dumbbell(0.5), gf.NormalRestitution(0.8),
+                     gf.LeesEdwards(1.0))
+    with pytest.raises(gf.ParameterError, match="another scene"):
+        gf.Simulation.from_checkpoint(other, sim.checkpoint())

@@ -7,7 +7,10 @@ into a compiled loop. ``integrator.bind(scene, state)`` returns an engine with
   ``duration`` and synchronise every body;
 * ``state() -> State``: a copy of the current state;
 * ``counters -> dict``: event counts (at least ``collisions``);
-* ``energy_lost``: kinetic energy lost in collisions since binding.
+* ``energy_lost``: kinetic energy lost in collisions since binding;
+* ``checkpoint() -> dict`` of numpy arrays, from which
+  ``integrator.restore(scene, checkpoint)`` rebuilds an engine that continues bit for
+  bit as the original would have.
 """
 
 import abc
@@ -19,6 +22,10 @@ class Integrator(abc.ABC):
     @abc.abstractmethod
     def bind(self, scene, state):
         """An engine running ``state`` under ``scene`` (see the module docstring)."""
+
+    @abc.abstractmethod
+    def restore(self, scene, checkpoint):
+        """An engine continuing exactly from ``engine.checkpoint()`` output."""
 
     @abc.abstractmethod
     def to_dict(self) -> dict:

@@ -20,6 +20,9 @@ from .base import Integrator
 from ..codegen import specialised
 
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
+_CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "head",
+                      "nxt", "prv", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
+                      "cr_kind", "tree", "lastc", "burst", "fs", "ic")
 
 
 def loop_for(scene, record):
@@ -51,6 +54,9 @@ class EventDriven(Integrator):
 
     def bind(self, scene, state):
         return EventDrivenEngine(self, scene, state)
+
+    def restore(self, scene, checkpoint):
+        return EventDrivenEngine.restore(self, scene, checkpoint)
 
     def to_dict(self):
         return {"type": "EventDriven", "collapse_count": self.collapse_count,
@@ -251,6 +257,44 @@ class EventDrivenEngine:
             "contact-time model (Luding & McNamara's TC model) that makes such repeated "
             "collisions elastic.", time=t, particles=involved,
             collisions=int(self.burst[i]), log=log)
+
+    def checkpoint(self):
+        """Everything the engine needs to continue exactly: dict name -> numpy array.
+
+        ``EventDrivenEngine.restore(integrator, scene, checkpoint)`` rebuilds an engine
+        whose continuation is bit for bit the same as this one's (the calendar, cells
+        and clocks are restored, not re-predicted).
+        """
+        data = {name: getattr(self, name).copy() for name in _CHECKPOINT_ARRAYS}
+        data["time"] = np.array(self.time)
+        data["energy_lost"] = np.array(self.energy_lost)
+        return data
+
+    @classmethod
+    def restore(cls, integrator, scene, checkpoint):
+        """An engine continuing from ``checkpoint()`` output, for the same scene."""
+        missing = [k for k in _CHECKPOINT_ARRAYS + ("time", "energy_lost")
+                   if k not in checkpoint]
+        if missing:
+            raise ParameterError(f"checkpoint lacks {missing}: it is corrupt or from "
+                                 "another version of granflow")
+        engine = cls.__new__(cls)
+        engine.scene = scene
+        engine.integrator = integrator
+        engine.sp = scene.shape.params()
+        engine.rp = scene.rule.params()
+        engine.bp = scene.boundary.params()
+        for name in _CHECKPOINT_ARRAYS:
+            setattr(engine, name, np.array(checkpoint[name]))
+        if not np.array_equal(engine.geo, cell_geometry(scene.shape, scene.boundary,
+                                                        engine.geo[:2])):
+            raise ParameterError("the checkpoint was written for another scene (its cell "
+                                 "geometry does not match this scene's shape and box)")
+        engine.m = len(engine.tree) // 2
+        engine.time = float(checkpoint["time"])
+        engine.energy_lost = float(checkpoint["energy_lost"])
+        engine.loops = {}
+        return engine
 
     def state(self):
         """A State copy at the current time (every body synchronised)."""
