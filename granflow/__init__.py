@@ -11,7 +11,7 @@ from .errors import (GranflowError, InelasticCollapse, OverlapError,
                      ParameterError)
 from .initial import initial_state
 from .integrators import EventDriven, Integrator
-from .rules import CollisionRule, NormalRestitution
+from .rules import CollisionRule, NormalRestitution, TCModel
 from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
@@ -24,6 +24,7 @@ __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
     "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Scene", "Shape",
-    "Simulation", "State", "initial_state", "observables", "statistics", "testing",
+    "Simulation", "State", "TCModel", "initial_state", "observables", "statistics",
+    "testing",
     "time_to_contact",
 ]

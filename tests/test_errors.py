@@ -83,7 +83,7 @@ def test_dense_cold_inelastic_collapse_raises():
                 sim.advance(1.0, record=False)
         except gf.InelasticCollapse as e:
             assert e.particles and e.collisions > 0 and e.time > 0, e
-            assert "collapse" in str(e) and "Raise the restitution" in str(e)
+            assert "collapse" in str(e) and "TCModel" in str(e) and "restitution" in str(e)
             print("RAISED")
     """)
     assert "RAISED" in out

@@ -22,7 +22,7 @@ from ..codegen import specialised
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
 _CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "head",
                       "nxt", "prv", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
-                      "cr_kind", "tree", "lastc", "burst", "fs", "ic")
+                      "cr_kind", "tree", "tkey", "lastc", "burst", "fs", "ic")
 
 
 def loop_for(scene, record):
@@ -150,6 +150,7 @@ class EventDrivenEngine:
         self.cr_kind = np.zeros(n, np.int64)
         self.m = 1 << max(1, (n - 1).bit_length())
         self.tree = np.full(2 * self.m, -1, np.int64)
+        self.tkey = np.full(2 * self.m, np.inf)
         self.lastc = np.full(n, -np.inf)
         self.burst = np.zeros(n, np.int64)
         peculiar = self.vel.copy()
@@ -183,7 +184,7 @@ class EventDrivenEngine:
         loop.predict_all(0.0, self.sp, self.bp, self.pos, self.vel, self.ang, self.angv,
                          self.tloc, self.cnt, self.cell, self.head, self.nxt, self.geo,
                          self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
-                         self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.m)
+                         self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m)
         self.energy_lost = 0.0
 
     def _loop(self, record):
@@ -226,7 +227,7 @@ class EventDrivenEngine:
                               self.ang, self.angv, self.tloc, self.cnt, self.cell,
                               self.head, self.nxt, self.prv, self.geo, self.band_x0,
                               self.fs, self.ic, self.ev_t, self.ev_j, self.ev_cnt,
-                              self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.m,
+                              self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
                               self.lastc, self.burst, *buf)
             if record:
                 k = int(self.ic[L.I_LOG])
@@ -253,9 +254,9 @@ class EventDrivenEngine:
             f"inelastic collapse at t = {t:.10g}: bodies {involved[:20]} collided more "
             f"than {self.integrator.collapse_count} times in a row, each within "
             f"{self.fs[L.F_COLLAPSE_DT]:.3g} time units of the last (collision rate "
-            "diverging). Raise the restitution e, lower the area fraction, or run with a "
-            "contact-time model (Luding & McNamara's TC model) that makes such repeated "
-            "collisions elastic.", time=t, particles=involved,
+            "diverging). Use rule=granflow.TCModel(rule, contact_time=1e-6) (Luding & "
+            "McNamara's TC model: collisions within contact_time of a body's last one "
+            "are elastic), or raise the restitution e, or lower the area fraction.", time=t, particles=involved,
             collisions=int(self.burst[i]), log=log)
 
     def checkpoint(self):

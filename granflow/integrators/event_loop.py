@@ -77,33 +77,39 @@ I_EVENTS = 9       # events processed (all kinds)
 
 @nb.njit(cache=True, inline="always")
 def _key(ev_t, cr_t, i):
-    if i < 0:
-        return INF
     a = ev_t[i]
     b = cr_t[i]
     return a if a < b else b
 
 
 @nb.njit(cache=True)
-def tree_update(tree, ev_t, cr_t, m, i):
-    """Re-establish the tournament tree above leaf i (O(log N))."""
-    k = (m + i) >> 1
+def tree_update(tree, tkey, ev_t, cr_t, m, i):
+    """Re-establish the tournament tree above leaf i (O(log N), stops early when a node
+    is unchanged). Node k holds the winner tree[k] and its key tkey[k]."""
+    k = m + i
+    tkey[k] = _key(ev_t, cr_t, i)
+    k >>= 1
     while k >= 1:
-        left = tree[2 * k]
-        right = tree[2 * k + 1]
-        tree[k] = left if _key(ev_t, cr_t, left) <= _key(ev_t, cr_t, right) else right
+        left = 2 * k
+        win = left if tkey[left] <= tkey[left + 1] else left + 1
+        if tree[k] == tree[win] and tkey[k] == tkey[win]:
+            return
+        tree[k] = tree[win]
+        tkey[k] = tkey[win]
         k >>= 1
 
 
 @nb.njit(cache=True)
-def tree_build(tree, ev_t, cr_t, m, n):
+def tree_build(tree, tkey, ev_t, cr_t, m, n):
     """Build the tournament tree over n bodies (leaves m .. m + n - 1)."""
     for i in range(m):
         tree[m + i] = i if i < n else -1
+        tkey[m + i] = _key(ev_t, cr_t, i) if i < n else INF
     for k in range(m - 1, 0, -1):
-        left = tree[2 * k]
-        right = tree[2 * k + 1]
-        tree[k] = left if _key(ev_t, cr_t, left) <= _key(ev_t, cr_t, right) else right
+        left = 2 * k
+        win = left if tkey[left] <= tkey[left + 1] else left + 1
+        tree[k] = tree[win]
+        tkey[k] = tkey[win]
 
 
 @nb.njit(cache=True, inline="always")
@@ -138,6 +144,33 @@ def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
     fmax = f1 if f0 < f1 else f0
     return (int(math.floor(a - 2 + fmin - CELL_MARGIN)) + 1,
             int(math.ceil(a + 2 + fmax + CELL_MARGIN)) - 1)
+
+
+@nb.njit(cache=True, inline="always")
+def wrap_index(c, nx):
+    """c mod nx for the few cells either side of [0, nx) (no division when near)."""
+    if c < 0:
+        c += nx
+        if c < 0:
+            c %= nx
+    elif c >= nx:
+        c -= nx
+        if c >= nx:
+            c %= nx
+    return c
+
+
+@nb.njit(cache=True, inline="always")
+def nearest_image(dx, lx):
+    """dx minus the multiple of lx that brings it into [-lx/2, lx/2]."""
+    half = 0.5 * lx
+    if dx > half:
+        dx -= lx
+    elif dx < -half:
+        dx += lx
+    if dx > half or dx < -half:
+        dx -= lx * math.floor(dx / lx + 0.5)
+    return dx
 
 
 @nb.njit(cache=True)
@@ -292,13 +325,13 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
             ncell = nx
         sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
         for cc in range(c_lo, c_lo + ncell):
-            ca = cc % nx
+            ca = wrap_index(cc, nx)
             j = head[bb * nx + ca]
             while j >= 0:
                 if j != i or ky != 0:
                     dtj = t - tloc[j]
                     rx = xi - (pos[j, 0] + vel[j, 0] * dtj + sx)
-                    rx -= lx * math.floor(rx / lx + 0.5)
+                    rx = nearest_image(rx, lx)
                     ry = yi - (pos[j, 1] + vel[j, 1] * dtj + sy)
                     vx = vel[i, 0] - vel[j, 0] - svx
                     vy = vel[i, 1] - vel[j, 1]
@@ -378,7 +411,7 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
         inv_m = 1.0 / sp[1]
         inv_i = 1.0 / sp[2]
         px, py = rule_impulse(rp, inv_m, inv_m, inv_i, inv_i, nx, ny, cax, cay, cbx, cby,
-                              gx, gy)
+                              gx, gy, t - lastc[i], t - lastc[j])
         vel[i, 0] += px * inv_m
         vel[i, 1] += py * inv_m
         vel[j, 0] -= px * inv_m
@@ -474,7 +507,7 @@ def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo, band_
 
 @nb.njit(cache=True)
 def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0,
-                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m):
+                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m):
     """Full prediction for every body, then rebuild the tree."""
     n = len(tloc)
     for i in range(n):
@@ -483,7 +516,7 @@ def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
         predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
                            geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
-    tree_build(tree, ev_t, cr_t, m, n)
+    tree_build(tree, tkey, ev_t, cr_t, m, n)
 
 
 @nb.njit(cache=True)
@@ -536,7 +569,7 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
                 ncell = nx
             sx, sy, svx = boundary_image(bp, lx, ly, fs[F_OFFSET], ky)
             for cc in range(c_lo, c_lo + ncell):
-                j = head[bb * nx + (cc % nx)]
+                j = head[bb * nx + wrap_index(cc, nx)]
                 while j >= 0:
                     if j > i:
                         rx = pos[i, 0] - pos[j, 0] - sx
@@ -553,12 +586,12 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
 
 @nb.njit(cache=True)
 def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0, fs,
-           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc):
+           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc):
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
     The band frames and the shear offset advance to t0. If the re-base period ends at
     t0, the next one starts and, under shear, every body is re-predicted (the cells
-    searched in sliding bands cover one period). A uniform shift of every key leaves
+    searched in sliding bands cover one period). Keys shift uniformly, which leaves
     the tournament tree valid.
     """
     n = len(tloc)
@@ -569,6 +602,8 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, ban
         ev_t[i] -= t0
         cr_t[i] -= t0
         lastc[i] -= t0
+    for k in range(len(tkey)):
+        tkey[k] -= t0
     if SHEARED:
         for b in range(len(band_x0)):
             x0 = band_frame(geo, band_x0, b, t0)
@@ -581,12 +616,12 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, ban
         fs[F_REBASE] = fs[F_PERIOD]
         if SHEARED:
             predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-                        band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m)
+                        band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m)
 
 
 @nb.njit(cache=True)
 def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo,
-        band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc, burst,
+        band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, burst,
         log_t, log_i, log_j, log_p, log_r, log_c, log_e):
     """Process events until t_stop (then every body is synchronised and time re-based to
     t_stop), until the collision log is full, or until collapse. Returns the status."""
@@ -595,11 +630,11 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         if RECORD and ic[I_LOG] >= log_cap:
             return 1
         i = tree[1]
-        te = _key(ev_t, cr_t, i)
+        te = tkey[1]
         t_rb = fs[F_REBASE]
         if t_rb < te and t_rb < t_stop:
             rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc)
+                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc)
             t_stop -= t_rb
             ic[I_REBASE] += 1
             continue
@@ -616,7 +651,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                                nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns)
-            tree_update(tree, ev_t, cr_t, m, i)
+            tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
         j = ev_j[i]
         if cnt[j] != ev_cnt[i]:
@@ -624,7 +659,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             ev_t[i] = INF
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                                nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
-            tree_update(tree, ev_t, cr_t, m, i)
+            tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
         collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
                             ic, ev_j, ev_ky, lastc, burst, log_t, log_i, log_j, log_p,
@@ -635,10 +670,10 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         for b in (i, j):
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                                nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
-            tree_update(tree, ev_t, cr_t, m, b)
+            tree_update(tree, tkey, ev_t, cr_t, m, b)
         if collapsed:
             return 2
     rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0,
-           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, m, lastc)
+           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc)
     fs[F_T] = 0.0
     return 0

@@ -3,13 +3,14 @@
 Kernel contract: ``rule.kernels()`` returns ``RuleKernels(impulse)`` with the
 module-level ``numba.njit`` function
 
-``impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy)
--> (px, py)``
+``impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy,
+since_a, since_b) -> (px, py)``
 
 ``rp`` = ``rule.params()``; inverse masses and moments of inertia of bodies a and b;
 ``n`` the unit normal from b into a; ``ca``, ``cb`` the contact point relative to each
 centre of mass; ``g`` the relative velocity of the contact points, (v_a + w_a x ca) -
-(v_b + w_b x cb), before the collision. It returns the impulse P on a (-P acts on b),
+(v_b + w_b x cb), before the collision; ``since_a``, ``since_b`` the time since each
+body's previous collision (inf if none), for history-dependent rules. It returns the impulse P on a (-P acts on b),
 applied at the contact point: v_a += P / m_a, w_a += (ca x P) / I_a, and the same with
 -P for b. It is called only for approaching pairs (g . n < 0). Linear momentum and
 angular momentum about any fixed point are then conserved by construction; the kinetic

@@ -25,13 +25,20 @@ from .base import CollisionRule, RuleKernels
 
 @nb.njit
 def normal_restitution_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay,
-                               cbx, cby, gx, gy):
+                               cbx, cby, gx, gy, since_a, since_b):
     """Impulse on a for normal restitution e = rp[0] (eq. 2.2)."""
+    return normal_impulse(rp[0], inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx,
+                          cby, gx, gy)
+
+
+@nb.njit
+def normal_impulse(e, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy):
+    """The impulse J n on a of eq. (2.2) for restitution e."""
     gn = gx * nx + gy * ny
     arm_a = cax * ny - cay * nx
     arm_b = cbx * ny - cby * nx
     k = inv_ma + inv_mb + arm_a * arm_a * inv_ia + arm_b * arm_b * inv_ib
-    j = -(1.0 + rp[0]) * gn / k
+    j = -(1.0 + e) * gn / k
     return j * nx, j * ny
 
 

@@ -158,7 +158,7 @@ def apply_impulse(rule, shape_a, body_a, shape_b, body_b):
     ima, imb = 1.0 / shape_a.mass, 1.0 / shape_b.mass
     iia, iib = 1.0 / shape_a.moment_of_inertia, 1.0 / shape_b.moment_of_inertia
     px, py = rule.kernels().impulse(rule.params(), ima, imb, iia, iib, n[0], n[1], ca[0],
-                                    ca[1], cb[0], cb[1], g[0], g[1])
+                                    ca[1], cb[0], cb[1], g[0], g[1], np.inf, np.inf)
     P = np.array([px, py])
     wa = body_a.angular_velocity
     wb = body_b.angular_velocity

@@ -1,0 +1,58 @@
+"""``TCModel(rule, contact_time)``: Luding & McNamara's TC model (1998).
+
+A collision is elastic (e = 1) when either body collided less than ``contact_time``
+ago, and follows ``rule`` otherwise. It removes inelastic collapse (the infinitely
+many collisions in finite time of dense or strongly inelastic systems) while changing
+nothing where collisions are rarer than 1 / contact_time per body. Units: time.
+Implemented for ``NormalRestitution`` rules.
+"""
+
+import attrs
+import numba as nb
+import numpy as np
+
+from .._validate import positive
+from ..errors import ParameterError
+from .base import CollisionRule, RuleKernels
+from .normal_restitution import NormalRestitution, normal_impulse
+
+
+@nb.njit
+def tc_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy,
+               since_a, since_b):
+    """Normal restitution rp[0], elastic if min(since_a, since_b) < contact time rp[1]."""
+    e = 1.0 if min(since_a, since_b) < rp[1] else rp[0]
+    return normal_impulse(e, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby,
+                          gx, gy)
+
+
+def _normal_rule(rule):
+    if not isinstance(rule, NormalRestitution):
+        raise ParameterError(
+            f"TCModel wraps a NormalRestitution rule, got {rule!r}; write a rule of your "
+            "own for other impact laws")
+    return rule
+
+
+@attrs.frozen
+class TCModel(CollisionRule):
+    """``rule`` (a NormalRestitution), made elastic within ``contact_time`` of a body's
+    previous collision."""
+
+    rule: NormalRestitution = attrs.field(validator=lambda s, a, v: _normal_rule(v))
+    contact_time: float = attrs.field(converter=lambda t: positive(
+        "contact_time", t, "Typical values are 1e-6 to 1e-3 of the mean free time."))
+
+    @property
+    def dissipative(self):
+        return self.rule.dissipative
+
+    def params(self):
+        return np.array([self.rule.e, self.contact_time])
+
+    def kernels(self):
+        return RuleKernels(tc_impulse)
+
+    def to_dict(self):
+        return {"type": "TCModel", "rule": self.rule.to_dict(),
+                "contact_time": self.contact_time}
