@@ -1,6 +1,6 @@
 """The event-driven loop, written once and specialised per component types.
 
-This file is a template. ``granflow.integrators.codegen`` replaces the block between
+This file is a template. ``granflow.codegen`` replaces the block between
 the ``SPECIALISATION`` markers with imports of one scene's kernels and its compile-time
 flags, writes the result to the kernel cache and imports it, so numba inlines the
 kernels and removes the branches a scene does not need (DESIGN section 3). Left as it
@@ -11,10 +11,12 @@ re-based, so they stay small):
 
 * Free flight, lazy updates: body i moved at its own clock ``tloc[i]``; its position at
   t is pos + vel (t - tloc).
-* One event per body in a tournament tree keyed by min(ev_t, cr_t): ``ev_*`` is its best
-  pair-collision candidate (time, partner, partner's counter when predicted, image row
-  ky of the partner), ``cr_*`` its next cell crossing. A candidate whose partner's
-  counter moved is stale: the body is fully re-predicted.
+* One event per body in a tournament tree (winner ``tree``, key ``tkey`` per node)
+  keyed by min(ev_t, cr_t): ``ev_*`` is its best pair-collision candidate (time,
+  partner, partner's counter when predicted, image row ky of the partner), ``cr_*`` its
+  next cell crossing. A candidate whose partner's counter moved is stale: the body is
+  fully re-predicted. After a crossing in x only the newly reachable column is scanned
+  and the old candidate kept (the body's own trajectory did not change).
 * Cells: ny horizontal bands of height h >= range, each cut into nx cells of width
   w >= range (range = largest centre distance at contact). Under Lees-Edwards every band
   moves with the mean flow at its centre height, u_b = shear_rate ((b + 1/2) h - ly/2),
@@ -254,8 +256,7 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
     if SHEARED:
         vrel -= geo[6] * ((b + 0.5) * h - 0.5 * geo[1])
     if nx > 1:
-        delta = x - band_frame(geo, band_x0, b, t) - a * w
-        delta -= lx * math.floor(delta / lx + 0.5)
+        delta = nearest_image(x - band_frame(geo, band_x0, b, t) - a * w, lx)
         if vrel > 0.0:
             tx = (w - delta) / vrel
             if tx < best:

@@ -40,12 +40,16 @@ def translating_root(dx, dy, vx, vy, sig2, t_max):
     Approaching means d . v < -APPROACH_TOL sigma |v| (grazing passes are not contacts).
     """
     b = dx * vx + dy * vy
+    if b >= 0.0:
+        return math.inf
     v2 = vx * vx + vy * vy
-    if b >= -APPROACH_TOL * math.sqrt(sig2 * v2):
+    if b * b <= APPROACH_TOL * APPROACH_TOL * sig2 * v2:
         return math.inf
     c = dx * dx + dy * dy - sig2
     if c < 0.0:
         return 0.0
+    if c > -2.0 * b * t_max:  # the root c / (-b + sqrt(disc)) >= c / (-2 b) is too late
+        return math.inf
     disc = b * b - v2 * c
     if disc < 0.0:
         return math.inf
