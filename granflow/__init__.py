@@ -10,21 +10,22 @@ from .contact import Body, time_to_contact
 from .errors import (GranflowError, InelasticCollapse, OverlapError,
                      ParameterError)
 from .initial import initial_state
+from .io import RunFileError, load
 from .integrators import EventDriven, Integrator
 from .rules import CollisionRule, NormalRestitution, TCModel
+from .results import Results
 from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
 from .state import State
-from . import observables, statistics, testing
+from . import io, observables, statistics, testing
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
-    "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Scene", "Shape",
-    "Simulation", "State", "TCModel", "initial_state", "observables", "statistics",
-    "testing",
-    "time_to_contact",
+    "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
+    "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "initial_state",
+    "io", "load", "observables", "statistics", "testing", "time_to_contact",
 ]

@@ -1,6 +1,6 @@
-"""``Simulation``: a scene, a state and an integrator, advanced in time."""
+"""``Simulation``: a scene, a state and an integrator, advanced in time and run."""
 
-from .errors import ParameterError
+from .errors import GranflowError, ParameterError
 from .integrators import EventDriven, Integrator
 from .scene import Scene
 from .state import State
@@ -11,9 +11,10 @@ class Simulation:
 
     The state is copied and validated (finite numbers, matching shapes, no overlapping
     bodies); later edits of the caller's arrays do not reach the simulation.
+    ``observables``: what ``run`` measures (default ``granflow.observables.paper()``).
     """
 
-    def __init__(self, scene, state, integrator=None):
+    def __init__(self, scene, state, integrator=None, observables=None):
         if not isinstance(scene, Scene):
             raise ParameterError(f"scene must be a granflow.Scene, got {scene!r}")
         if not isinstance(state, State):
@@ -24,15 +25,19 @@ class Simulation:
         self.scene = scene
         self.integrator = integrator
         self.engine = integrator.bind(scene, state)
+        self.observables = None if observables is None else list(observables)
+        self._run = None
 
     @classmethod
-    def from_checkpoint(cls, scene, checkpoint, integrator=None):
+    def from_checkpoint(cls, scene, checkpoint, integrator=None, observables=None):
         """A Simulation continuing bit for bit from ``sim.checkpoint()`` output."""
         integrator = EventDriven() if integrator is None else integrator
         sim = cls.__new__(cls)
         sim.scene = scene
         sim.integrator = integrator
         sim.engine = integrator.restore(scene, checkpoint)
+        sim.observables = None if observables is None else list(observables)
+        sim._run = None
         return sim
 
     def checkpoint(self):
@@ -67,3 +72,54 @@ class Simulation:
         and None is returned.
         """
         return self.engine.advance(duration, record=record)
+
+    def run(self, strain=None, equilibrate=None, sample_every=None, out=None,
+            target_error=None, progress=True, observables=None, checkpoint_every=None):
+        """Equilibrate, then measure the observables over ``strain``; returns (and
+        keeps as ``self.results``) the ``Results``.
+
+        strain: strain to measure (time x shear rate; time without shear), the maximum
+        if ``target_error`` is given. equilibrate: "auto" (default: until a steady
+        state is detected, see ``granflow.run``) or a strain run unobserved.
+        sample_every: strain between samples (default 0.1). out: HDF5 run file
+        (``granflow.io``; rewritten atomically every ``checkpoint_every`` wall-clock
+        seconds, default 30, and at the end; an existing file is never overwritten).
+        target_error: result name -> standard error to stop at (relative for results
+        with units such as T, absolute for dimensionless ones such as S). progress: a
+        status line on stderr if it is a terminal. observables: default those of the
+        constructor, else ``granflow.observables.paper()``.
+
+        Calling ``run`` again continues the same run (longer ``strain``, another
+        ``target_error``); a Simulation from ``granflow.load(path).simulation()``
+        continues the file's run, and ``run()`` without arguments finishes it.
+        """
+        from .run import (CHECKPOINT_EVERY, Run, RunSettings, check_new_file,
+                          default_observables)
+
+        if self._run is None:
+            check_new_file(out)
+            obs = observables if observables is not None else self.observables
+            obs = default_observables() if obs is None else list(obs)
+            settings = RunSettings.checked(
+                strain, "auto" if equilibrate is None else equilibrate,
+                0.1 if sample_every is None else sample_every, target_error,
+                CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
+            self._run = Run(self, obs, settings, out=out)
+            self.observables = self._run.observables
+        else:
+            if observables is not None and list(observables) != self._run.observables:
+                raise ParameterError("this simulation's run already has its observables; "
+                                     "start a new Simulation to measure others")
+            if out is not None and out != self._run.out:
+                check_new_file(out)
+            self._run.extend(strain, equilibrate, sample_every, target_error,
+                             checkpoint_every, out)
+        return self._run.execute(progress)
+
+    @property
+    def results(self):
+        """The ``Results`` of the last ``run`` (read-only)."""
+        if self._run is None or self._run.results is None:
+            raise GranflowError("no results yet: call sim.run(strain=...) first (or "
+                                "granflow.load(path) for a run file)")
+        return self._run.results

@@ -116,7 +116,8 @@ import numba as nb  # noqa: E402
 
 
 @nb.njit
-def _armless_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy):
+def _armless_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy,
+                     since_a, since_b):
     j = -(1.0 + rp[0]) * (gx * nx + gy * ny) / (inv_ma + inv_mb)
     return j * nx, j * ny
 

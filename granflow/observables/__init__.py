@@ -9,7 +9,7 @@ stress, energy balance), ``granflow.statistics`` for the errors.
 from .angular_velocity import MeanAngularVelocity
 from .base import Observable
 from .dissipation import Dissipation
-from .driver import observe
+from .driver import observe, observe_interval
 from .energy_balance import EnergyBalance
 from .fits import PowerLawFit, fit_aspect, fit_power_law, fit_restitution
 from .frequency import CollisionFrequency
@@ -57,5 +57,5 @@ __all__ = [
     "GranularTemperature", "Histogram", "MeanAngularVelocity", "Observable",
     "OrientationalOrder", "PaperRatios", "PowerLawFit", "Profiles", "Stress",
     "VelocityDistribution", "collect", "fit_aspect", "fit_power_law", "fit_restitution",
-    "from_dict", "observe", "paper",
+    "from_dict", "observe", "observe_interval", "paper",
 ]

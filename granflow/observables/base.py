@@ -9,6 +9,10 @@ Sampling protocol (what a driver such as ``Simulation.run`` or ``observe`` does)
    ``needs`` is "log" or "both"), then ``sample(state)`` with the synchronised state
    at its end (only if ``needs`` is "snapshots" or "both"), in this order.
 
+To continue an interrupted run, ``state_dict()`` gives the accumulators as numpy arrays
+and ``restore(scene, data)`` (on a fresh observable with the same parameters) puts them
+back; the continuation is bit for bit that of the original.
+
 So sample k of every series refers to interval k: snapshot values are taken at its
 end, log values are its totals divided by its length. All series of all observables of
 a run have the same length and the same times, and a cut (an integer number of leading
@@ -35,8 +39,11 @@ import attrs
 import numpy as np
 
 from .. import statistics
+from ..state import State
 
 NEEDS = ("snapshots", "log", "both")
+STATE_FIELDS = ("positions", "velocities", "angles", "angular_velocities", "box", "time",
+                "shear_offset")
 
 DIMENSIONLESS = "1"
 TEMPERATURE = "m D^2 / tau^2"
@@ -106,6 +113,55 @@ class Observable(abc.ABC):
     def histograms(self, cut="auto"):
         """dict name -> ``Histogram`` (empty for observables without distributions)."""
         return {}
+
+    # -- checkpoint -------------------------------------------------------------------
+    def state_dict(self):
+        """The accumulators as a flat dict name -> numpy array ({} before ``start``).
+
+        Keys: ``n``, ``box``, ``start_time``, ``times``, ``durations``,
+        ``series/<key>`` (samples first), ``histograms/<key>`` (samples x bins) and
+        ``last_state/<field>`` (the last synchronised state seen, which log
+        observables replay collisions from). Values are stored exactly (float64), so
+        ``restore`` continues bit for bit.
+        """
+        if not self.started:
+            return {}
+        data = {"n": np.array(self.n), "box": self.box.copy(),
+                "start_time": np.array(self.start_time),
+                "times": np.asarray(self._times, dtype=float),
+                "durations": np.asarray(self._durations, dtype=float)}
+        for key, values in self._series.items():
+            data[f"series/{key}"] = np.asarray(values, dtype=float)
+        for key, values in self._histograms.items():
+            data[f"histograms/{key}"] = np.asarray(values, dtype=float)
+        last = self.last_state
+        for field in STATE_FIELDS:
+            data[f"last_state/{field}"] = np.asarray(getattr(last, field), dtype=float)
+        return data
+
+    def restore(self, scene, data):
+        """Put back ``state_dict()`` output (``data``: a mapping name -> array) for
+        ``scene``; an empty ``data`` leaves the observable unstarted."""
+        if not data:
+            return self
+        last = State(*(data[f"last_state/{f}"] for f in STATE_FIELDS[:5]),
+                     time=float(data["last_state/time"]),
+                     shear_offset=float(data["last_state/shear_offset"]))
+        self.start(scene, last)
+        self.n = int(data["n"])
+        self.box = np.array(data["box"], dtype=float)
+        self.area = float(self.box[0] * self.box[1])
+        self.start_time = float(data["start_time"])
+        self._times = [float(t) for t in data["times"]]
+        self._durations = [float(t) for t in data["durations"]]
+        for name, value in data.items():
+            kind, _, key = name.partition("/")
+            if kind == "series":
+                arr = np.asarray(value, dtype=float)
+                self._series[key] = [float(x) for x in arr] if arr.ndim == 1 else list(arr)
+            elif kind == "histograms":
+                self._histograms[key] = list(np.asarray(value, dtype=float))
+        return self
 
     # -- data -------------------------------------------------------------------------
     @property

@@ -26,14 +26,20 @@ def observe(simulation, observables, duration, every, equilibrate=0.0):
     state = simulation.state
     for o in observables:
         o.start(simulation.scene, state)
-    wants_log = [o for o in observables if o.needs in ("log", "both")]
-    wants_state = [o for o in observables if o.needs in ("snapshots", "both")]
     for _ in range(count):
-        log = simulation.advance(every, record=bool(wants_log))
-        for o in wants_log:
-            o.collisions(log, every)
-        if wants_state:
-            state = simulation.state
-            for o in wants_state:
-                o.sample(state)
+        observe_interval(simulation, observables, every)
     return observables
+
+
+def observe_interval(simulation, observables, duration):
+    """Advance by one sampling interval and feed it to the observables: the collision
+    log of the interval (recorded only if one needs it), then the state at its end."""
+    wants_log = [o for o in observables if o.needs in ("log", "both")]
+    log = simulation.advance(duration, record=bool(wants_log))
+    for o in wants_log:
+        o.collisions(log, duration)
+    wants_state = [o for o in observables if o.needs in ("snapshots", "both")]
+    if wants_state:
+        state = simulation.state
+        for o in wants_state:
+            o.sample(state)

@@ -1,0 +1,28 @@
+"""The layout of a run file (format "granflow-run", version 1; docs/format.md).
+
+Root attributes (JSON strings where marked): ``format``, ``format_version``,
+``granflow_version``, ``scene``/``shape``/``rule``/``boundary``/``integrator`` (JSON,
+each component's ``to_dict()``), ``observables`` (JSON list of ``to_dict()``),
+``settings`` (JSON, ``RunSettings``), ``info`` (JSON, the run counters), ``phase``,
+``n_bodies``, ``area_fraction``, ``updated``. Groups: ``state``, ``equilibration``,
+``results``, ``observables/<name>`` (``Observable.to_hdf5``) and ``checkpoint``
+(``engine/<array>``, ``observables/<name>/<key>``, attribute ``progress`` in JSON).
+"""
+
+import json
+
+FORMAT = "granflow-run"
+VERSION = 1
+
+STATE_UNITS = {"positions": "D", "velocities": "D / tau", "angles": "rad",
+               "angular_velocities": "rad / tau", "box": "D"}
+
+
+def dumps(value):
+    """JSON text of ``value`` (NaN allowed: Python's json writes and reads it)."""
+    return json.dumps(value, sort_keys=True)
+
+
+def loads(text):
+    """The value of a JSON attribute."""
+    return json.loads(text)
