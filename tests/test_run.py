@@ -50,7 +50,7 @@ def test_results_are_read_only_and_tabulate():
     with pytest.raises(KeyError, match="available"):
         res["nonsense"]
     assert "S" in res.table() and "collisions" in res.table()
-    pd = pytest.importorskip("pandas")
+    import pandas as pd  # in the test extra
     frame = res.to_frame()
     assert isinstance(frame, pd.DataFrame)
     assert frame.loc["S", "value"] == res["S"].value
