@@ -47,7 +47,7 @@ def test_summary_json_has_every_key_and_an_error_for_every_result(run_file, caps
 
 
 def test_snapshot_and_profiles_write_png_files(run_file, tmp_path):
-    pytest.importorskip("matplotlib")
+    # matplotlib comes with the plot extra that README and CI install
     for command in ("snapshot", "profiles"):
         out = tmp_path / f"{command}.png"
         assert main([command, run_file, "-o", str(out)]) == 0
