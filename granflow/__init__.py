@@ -11,7 +11,7 @@ from .errors import (GranflowError, InelasticCollapse, OverlapError,
                      ParameterError)
 from .initial import initial_state
 from .io import RunFileError, load
-from .integrators import EventDriven, Integrator
+from .integrators import EventDriven, Integrator, Retrospective
 from .rules import CollisionRule, NormalRestitution, TCModel
 from .results import Results
 from .scene import Scene
@@ -26,6 +26,7 @@ __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
     "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
+    "Retrospective",
     "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "initial_state",
     "io", "load", "observables", "statistics", "testing", "time_to_contact",
 ]

@@ -15,6 +15,10 @@ into a compiled loop. ``integrator.bind(scene, state)`` returns an engine with
 
 import abc
 
+import numpy as np
+
+from ..errors import ParameterError
+
 
 class Integrator(abc.ABC):
     """Advances a state by composing the scene's kernels. Subclasses are attrs classes."""
@@ -30,3 +34,35 @@ class Integrator(abc.ABC):
     @abc.abstractmethod
     def to_dict(self) -> dict:
         """A JSON-able description of the integrator's settings."""
+
+
+class CheckpointArrays:
+    """Checkpointing for engines whose whole state is numpy arrays plus ``time`` and
+    ``energy_lost``: the class attribute ``CHECKPOINT_ARRAYS`` names the arrays."""
+
+    CHECKPOINT_ARRAYS = ()
+
+    def checkpoint(self):
+        """Everything the engine needs to continue exactly: dict name -> numpy array."""
+        data = {name: getattr(self, name).copy() for name in self.CHECKPOINT_ARRAYS}
+        data["time"] = np.array(self.time)
+        data["energy_lost"] = np.array(self.energy_lost)
+        return data
+
+    @classmethod
+    def _from_arrays(cls, integrator, scene, checkpoint):
+        """A bare engine holding the checkpoint's arrays (the subclass checks the scene
+        and sets the rest)."""
+        missing = [k for k in cls.CHECKPOINT_ARRAYS + ("time", "energy_lost")
+                   if k not in checkpoint]
+        if missing:
+            raise ParameterError(f"checkpoint lacks {missing}: it is corrupt, from "
+                                 "another integrator or another version of granflow")
+        engine = cls.__new__(cls)
+        engine.scene = scene
+        engine.integrator = integrator
+        for name in cls.CHECKPOINT_ARRAYS:
+            setattr(engine, name, np.array(checkpoint[name]))
+        engine.time = float(checkpoint["time"])
+        engine.energy_lost = float(checkpoint["energy_lost"])
+        return engine

@@ -16,11 +16,12 @@ from ..collision_log import CollisionLog
 from ..errors import InelasticCollapse, OverlapError, ParameterError
 from ..state import State
 from . import event_loop as L
-from .base import Integrator
+from .base import CheckpointArrays, Integrator
 from ..codegen import specialised
 
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
-_CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "head",
+MIN_CELLS = 3  # cells across the box in each direction, at least
+CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "head",
                       "nxt", "prv", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
                       "cr_kind", "tree", "tkey", "lastc", "burst", "fs", "ic")
 
@@ -67,17 +68,19 @@ def cell_geometry(shape, boundary, box):
     """The engine's ``geo`` array [lx, ly, nx, ny, w, h, shear_rate, range].
 
     range = 2 bounding radii, the largest centre distance at contact; cells are at
-    least that wide and tall. Raises ParameterError for a box under 2 ranges a side.
+    least that wide and tall, and there are at least 3 across (so that a cell's image
+    of a partner is unambiguous). Raises ParameterError for a box under 3 ranges a side.
     """
     lx, ly = (float(v) for v in box)
     rng = 2.0 * shape.bounding_radius
-    if lx < 2.0 * rng or ly < 2.0 * rng:
+    if min(lx, ly) < MIN_CELLS * rng:
         raise ParameterError(
             f"box {lx:.4g} x {ly:.4g} is too small for bodies of bounding radius "
-            f"{shape.bounding_radius:.4g}: each side must be at least 4 bounding radii "
-            f"({2 * rng:.4g}); use more bodies or a lower area fraction")
-    nx = max(1, int(lx / (rng * (1.0 + 1e-9))))
-    ny = max(1, int(ly / (rng * (1.0 + 1e-9))))
+            f"{shape.bounding_radius:.4g}: each side must be at least "
+            f"{2 * MIN_CELLS} bounding radii ({MIN_CELLS * rng:.4g}); use more bodies or "
+            "a lower area fraction")
+    nx = max(MIN_CELLS, int(lx / (rng * (1.0 + 1e-9))))
+    ny = max(MIN_CELLS, int(ly / (rng * (1.0 + 1e-9))))
     return np.array([lx, ly, nx, ny, lx / nx, ly / ny, boundary.shear_rate, rng])
 
 
@@ -111,8 +114,10 @@ def _wrap_into_box(state, boundary):
     pos[pos[:, 0] < 0.0, 0] = 0.0
 
 
-class EventDrivenEngine:
+class EventDrivenEngine(CheckpointArrays):
     """The arrays and compiled loop of one running event-driven system."""
+
+    CHECKPOINT_ARRAYS = CHECKPOINT_ARRAYS
 
     def __init__(self, integrator, scene, state):
         state = state.copy()
@@ -259,41 +264,19 @@ class EventDrivenEngine:
             "are elastic), or raise the restitution e, or lower the area fraction.", time=t, particles=involved,
             collisions=int(self.burst[i]), log=log)
 
-    def checkpoint(self):
-        """Everything the engine needs to continue exactly: dict name -> numpy array.
-
-        ``EventDrivenEngine.restore(integrator, scene, checkpoint)`` rebuilds an engine
-        whose continuation is bit for bit the same as this one's (the calendar, cells
-        and clocks are restored, not re-predicted).
-        """
-        data = {name: getattr(self, name).copy() for name in _CHECKPOINT_ARRAYS}
-        data["time"] = np.array(self.time)
-        data["energy_lost"] = np.array(self.energy_lost)
-        return data
-
     @classmethod
     def restore(cls, integrator, scene, checkpoint):
-        """An engine continuing from ``checkpoint()`` output, for the same scene."""
-        missing = [k for k in _CHECKPOINT_ARRAYS + ("time", "energy_lost")
-                   if k not in checkpoint]
-        if missing:
-            raise ParameterError(f"checkpoint lacks {missing}: it is corrupt or from "
-                                 "another version of granflow")
-        engine = cls.__new__(cls)
-        engine.scene = scene
-        engine.integrator = integrator
+        """An engine continuing from ``checkpoint()`` output (bit for bit the same as
+        the original: calendar, cells and clocks are restored, not re-predicted)."""
+        engine = cls._from_arrays(integrator, scene, checkpoint)
         engine.sp = scene.shape.params()
         engine.rp = scene.rule.params()
         engine.bp = scene.boundary.params()
-        for name in _CHECKPOINT_ARRAYS:
-            setattr(engine, name, np.array(checkpoint[name]))
         if not np.array_equal(engine.geo, cell_geometry(scene.shape, scene.boundary,
                                                         engine.geo[:2])):
             raise ParameterError("the checkpoint was written for another scene (its cell "
                                  "geometry does not match this scene's shape and box)")
         engine.m = len(engine.tree) // 2
-        engine.time = float(checkpoint["time"])
-        engine.energy_lost = float(checkpoint["energy_lost"])
         engine.loops = {}
         return engine
 

@@ -17,8 +17,10 @@ re-based, so they stay small):
   next cell crossing. A candidate whose partner's counter moved is stale: the body is
   fully re-predicted. After a crossing in x only the newly reachable column is scanned
   and the old candidate kept (the body's own trajectory did not change).
-* Cells: ny horizontal bands of height h >= range, each cut into nx cells of width
-  w >= range (range = largest centre distance at contact). Under Lees-Edwards every band
+* Cells: ny horizontal bands of height h >= range, each cut into nx >= 3 cells of width
+  w >= range (range = largest centre distance at contact). A partner found in a scanned
+  cell is taken through that cell's image (not the minimum image, which can change
+  before either body crosses a cell in small boxes). Under Lees-Edwards every band
   moves with the mean flow at its centre height, u_b = shear_rate ((b + 1/2) h - ly/2),
   so cell crossings are driven by the peculiar velocity only. Adjacent bands slide by
   shear_rate h per unit time; neighbour cells in the band above and below are taken for
@@ -35,6 +37,8 @@ Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 import math
 
 import numba as nb
+
+from granflow.integrators.periodic_index import nearest_image, wrap_index
 
 # --- SPECIALISATION BEGIN ---
 from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
@@ -148,33 +152,6 @@ def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
             int(math.ceil(a + 2 + fmax + CELL_MARGIN)) - 1)
 
 
-@nb.njit(cache=True, inline="always")
-def wrap_index(c, nx):
-    """c mod nx for the few cells either side of [0, nx) (no division when near)."""
-    if c < 0:
-        c += nx
-        if c < 0:
-            c %= nx
-    elif c >= nx:
-        c -= nx
-        if c >= nx:
-            c %= nx
-    return c
-
-
-@nb.njit(cache=True, inline="always")
-def nearest_image(dx, lx):
-    """dx minus the multiple of lx that brings it into [-lx/2, lx/2]."""
-    half = 0.5 * lx
-    if dx > half:
-        dx -= lx
-    elif dx < -half:
-        dx += lx
-    if dx > half or dx < -half:
-        dx -= lx * math.floor(dx / lx + 0.5)
-    return dx
-
-
 @nb.njit(cache=True)
 def sync_body(i, t, pos, vel, ang, angv, tloc, geo):
     """Move body i along its free flight to time t and wrap x into [0, lx)."""
@@ -256,7 +233,10 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
     if SHEARED:
         vrel -= geo[6] * ((b + 0.5) * h - 0.5 * geo[1])
     if nx > 1:
-        delta = nearest_image(x - band_frame(geo, band_x0, b, t) - a * w, lx)
+        # position in the cell, taken about the cell's middle so that it is unambiguous
+        # even when the cell is half the box (nx = 2)
+        delta = nearest_image(x - band_frame(geo, band_x0, b, t) - (a + 0.5) * w, lx) \
+            + 0.5 * w
         if vrel > 0.0:
             tx = (w - delta) / vrel
             if tx < best:
@@ -321,18 +301,21 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
             c_lo = c_hi
         elif columns == SCAN_LEFT:
             c_hi = c_lo
-        ncell = c_hi - c_lo + 1
-        if ncell > nx:
-            ncell = nx
         sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
-        for cc in range(c_lo, c_lo + ncell):
+        w = geo[4]
+        # every cc is visited: in a small box a cell can come twice, as two images
+        for cc in range(c_lo, c_hi + 1):
             ca = wrap_index(cc, nx)
+            # the image of the partners in this cell is the one of the cell (cc unwrapped):
+            # their x separation lies within one cell width of the cells' centre distance
+            expect = (band_frame(geo, band_x0, b, t) + (a + 0.5) * w) - (
+                band_frame(geo, band_x0, bb, t) + (cc + 0.5) * w + sx)
             j = head[bb * nx + ca]
             while j >= 0:
-                if j != i or ky != 0:
+                if j != i or ky != 0 or cc != a:
                     dtj = t - tloc[j]
                     rx = xi - (pos[j, 0] + vel[j, 0] * dtj + sx)
-                    rx = nearest_image(rx, lx)
+                    rx -= lx * math.floor((rx - expect) / lx + 0.5)
                     ry = yi - (pos[j, 1] + vel[j, 1] * dtj + sy)
                     vx = vel[i, 0] - vel[j, 0] - svx
                     vy = vel[i, 1] - vel[j, 1]

@@ -1,0 +1,36 @@
+"""Wrapping of cell indices and separations in a periodic box, shared by the loops.
+
+Plain ``numba.njit`` functions (no ``cache=True``): the loop templates import them and
+they are compiled into, and cached with, each generated loop (``granflow.codegen``).
+"""
+
+import math
+
+import numba as nb
+
+
+@nb.njit(inline="always")
+def wrap_index(c, nx):
+    """c mod nx for the few cells either side of [0, nx) (no division when near)."""
+    if c < 0:
+        c += nx
+        if c < 0:
+            c %= nx
+    elif c >= nx:
+        c -= nx
+        if c >= nx:
+            c %= nx
+    return c
+
+
+@nb.njit(inline="always")
+def nearest_image(dx, lx):
+    """dx minus the multiple of lx that brings it into [-lx/2, lx/2]."""
+    half = 0.5 * lx
+    if dx > half:
+        dx -= lx
+    elif dx < -half:
+        dx += lx
+    if dx > half or dx < -half:
+        dx -= lx * math.floor(dx / lx + 0.5)
+    return dx
