@@ -453,3 +453,19 @@ def test_sheared_dumbbells_satisfy_the_energy_balance():
         ("collision_frequency", "nu"), ("stress", "p"), ("stress", "shear_stress_over_p"),
         ("angular_velocity", "omega"), ("energy_balance", "ratio")]}
     print("\n" + "\n".join(f"{k} = {v}" for k, v in summary.items()))
+
+
+@pytest.mark.parametrize("aspect, phi", [(1.0, 0.1), (0.5, 0.5)])
+def test_energy_balance_in_steady_shear(aspect, phi):
+    """Shear work = collisional dissipation in steady shear (REFERENCES), at a dilute and
+    a dense area fraction: the ratio is 1 within 4 of its block errors (a 4-sigma bound
+    fails by chance in < 1e-4 of runs) and within 5 %."""
+    scene = gf.Scene(gf.FusedDisks.dumbbell(aspect), gf.NormalRestitution(0.8),
+                     gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, 216, phi, seed=2))
+    res = sim.run(strain=60, equilibrate=20, sample_every=0.5, progress=False,
+                  observables=[obs.EnergyBalance()])
+    ratio = res["energy_balance"]
+    assert np.isfinite(ratio.error) and ratio.error > 0
+    assert abs(ratio.value - 1.0) < 4 * ratio.error
+    assert abs(ratio.value - 1.0) < 0.05
