@@ -97,6 +97,18 @@ def overlapping_pairs(loop, sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs,
     return sorted({(int(i), int(j)) for i, j in out[:count]})
 
 
+def prepared_state(scene, state):
+    """A validated copy of ``state`` with every body in the box [0, lx) x [0, ly) through
+    the boundary's images and the shear offset in [0, lx) (0 without shear)."""
+    state = state.copy()
+    state.validate()
+    boundary = scene.boundary
+    state.shear_offset = float(state.shear_offset % state.box[0]) \
+        if boundary.sheared else 0.0
+    _wrap_into_box(state, boundary)
+    return state
+
+
 def _wrap_into_box(state, boundary):
     """Positions into [0, lx) x [0, ly), applying the boundary's image shifts."""
     lx, ly = state.box
@@ -120,15 +132,11 @@ class EventDrivenEngine(CheckpointArrays):
     CHECKPOINT_ARRAYS = CHECKPOINT_ARRAYS
 
     def __init__(self, integrator, scene, state):
-        state = state.copy()
-        state.validate()
+        state = prepared_state(scene, state)
         self.scene = scene
         self.integrator = integrator
         shape, boundary = scene.shape, scene.boundary
         n = state.n
-        state.shear_offset = float(state.shear_offset % state.box[0]) \
-            if boundary.sheared else 0.0
-        _wrap_into_box(state, boundary)
         self.geo = cell_geometry(shape, boundary, state.box)
         lx, ly, nx, ny, w, h, gamma, rng = self.geo
         nx, ny = int(nx), int(ny)

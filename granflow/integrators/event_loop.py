@@ -38,7 +38,7 @@ import math
 
 import numba as nb
 
-from granflow.integrators.periodic_index import nearest_image, wrap_index
+from granflow.integrators.periodic_index import nearest_image, neighbour_band, wrap_index
 
 # --- SPECIALISATION BEGIN ---
 from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
@@ -285,14 +285,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
         offset += geo[6] * ly * t
     best = ev_t[i]
     for db in range(-1, 2):
-        bb = b + db
-        ky = 0
-        if bb < 0:
-            bb += ny
-            ky = -1
-        elif bb >= ny:
-            bb -= ny
-            ky = 1
+        bb, ky = neighbour_band(b, db, ny)
         c_lo = a - 1
         c_hi = a + 1
         if SHEARED and db != 0:
@@ -536,14 +529,7 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
         b = cell[i] // nx
         a = cell[i] - b * nx
         for db in range(-1, 2):
-            bb = b + db
-            ky = 0
-            if bb < 0:
-                bb += ny
-                ky = -1
-            elif bb >= ny:
-                bb -= ny
-                ky = 1
+            bb, ky = neighbour_band(b, db, ny)
             c_lo = a - 1
             c_hi = a + 1
             if SHEARED and db != 0:

@@ -1,4 +1,4 @@
-"""Wrapping of cell indices and separations in a periodic box, shared by the loops.
+"""Wrapping of cells, bands and separations in a periodic box, shared by the loops.
 
 Plain ``numba.njit`` functions (no ``cache=True``): the loop templates import them and
 they are compiled into, and cached with, each generated loop (``granflow.codegen``).
@@ -34,3 +34,15 @@ def nearest_image(dx, lx):
     if dx > half or dx < -half:
         dx -= lx * math.floor(dx / lx + 0.5)
     return dx
+
+
+@nb.njit(inline="always")
+def neighbour_band(b, db, ny):
+    """Band b + db wrapped into [0, ny), and the image row ky (-1, 0, 1) it is seen
+    through from band b."""
+    bb = b + db
+    if bb < 0:
+        return bb + ny, -1
+    if bb >= ny:
+        return bb - ny, 1
+    return bb, 0

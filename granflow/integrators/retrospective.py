@@ -40,7 +40,7 @@ from ..state import State
 from ..codegen import specialised
 from . import retrospective_loop as R
 from .base import CheckpointArrays, Integrator
-from .event_driven import OVERLAP_TOL, _wrap_into_box, cell_geometry
+from .event_driven import OVERLAP_TOL, cell_geometry, prepared_state
 
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "lastc", "fs", "ic")
 
@@ -102,16 +102,12 @@ class RetrospectiveEngine(CheckpointArrays):
     CHECKPOINT_ARRAYS = CHECKPOINT_ARRAYS
 
     def __init__(self, integrator, scene, state):
-        state = state.copy()
-        state.validate()
+        state = prepared_state(scene, state)
         self.scene = scene
         self.integrator = integrator
         shape, boundary = scene.shape, scene.boundary
         n = state.n
-        state.shear_offset = float(state.shear_offset % state.box[0]) \
-            if boundary.sheared else 0.0
-        _wrap_into_box(state, boundary)
-        cell_geometry(shape, boundary, state.box)  # refuses boxes under 2 ranges
+        cell_geometry(shape, boundary, state.box)  # refuses boxes under 3 ranges
         rng = 2.0 * shape.bounding_radius
         lx, ly = (float(v) for v in state.box)
         self.geo = np.array([lx, ly, rng, boundary.shear_rate, OVERLAP_TOL * rng])

@@ -41,7 +41,7 @@ import math
 import numba as nb
 import numpy as np
 
-from granflow.integrators.periodic_index import nearest_image
+from granflow.integrators.periodic_index import nearest_image, neighbour_band
 
 # --- SPECIALISATION BEGIN ---
 from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
@@ -174,14 +174,7 @@ def neighbour_pairs(bp, pos, geo, offset, reach, head, nxt):
         xi = pos[i, 0]
         yi = pos[i, 1]
         for db in range(-1, 2):
-            bb = b + db
-            ky = 0
-            if bb < 0:
-                bb += ny
-                ky = -1
-            elif bb >= ny:
-                bb -= ny
-                ky = 1
+            bb, ky = neighbour_band(b, db, ny)
             sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
             xc = xi - sx
             c_lo = int(math.floor((xc - reach) / w))

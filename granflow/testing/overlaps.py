@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from ..integrators.event_driven import (_wrap_into_box, cell_geometry, loop_for,
-                                        overlapping_pairs)
+from ..integrators.event_driven import (cell_geometry, loop_for, overlapping_pairs,
+                                        prepared_state)
 
 
 def find_overlaps(scene, state, tol=None):
@@ -12,11 +12,8 @@ def find_overlaps(scene, state, tol=None):
 
     Uses the engine's cell lists and the shape's ``gap`` kernel, so it is O(N).
     """
-    state = state.copy()
-    state.validate()
+    state = prepared_state(scene, state)
     boundary = scene.boundary
-    state.shear_offset = state.shear_offset % state.box[0] if boundary.sheared else 0.0
-    _wrap_into_box(state, boundary)
     geo = cell_geometry(scene.shape, boundary, state.box)
     n, nx, ny = state.n, int(geo[2]), int(geo[3])
     cell = np.zeros(n, np.int64)
