@@ -38,6 +38,7 @@ import math
 
 import numba as nb
 
+from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
 from granflow.integrators.periodic_index import nearest_image, neighbour_band, wrap_index
 
 # --- SPECIALISATION BEGIN ---
@@ -400,22 +401,13 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
             angv[j] -= tb * inv_i
         elost = 0.0
         if DISSIPATIVE:
-            elost = -(px * gx + py * gy + 0.5 * ((px * px + py * py) * 2.0 * inv_m
-                                                 + (ta * ta + tb * tb) * inv_i))
+            elost = kinetic_energy_lost(px, py, gx, gy, inv_m, inv_i, ta, tb)
             fs[F_ELOST] += elost
         ic[I_COLL] += 1
         if RECORD:
             k = ic[I_LOG]
-            log_t[k] = fs[F_ELAPSED] + t
-            log_i[k] = i
-            log_j[k] = j
-            log_p[k, 0] = px
-            log_p[k, 1] = py
-            log_r[k, 0] = rx
-            log_r[k, 1] = ry
-            log_c[k, 0] = cax
-            log_c[k, 1] = cay
-            log_e[k] = elost
+            log_collision(k, fs[F_ELAPSED] + t, i, j, px, py, rx, ry, cax, cay, elost,
+                          log_t, log_i, log_j, log_p, log_r, log_c, log_e)
             ic[I_LOG] = k + 1
     collapsed = False
     for b in (i, j):

@@ -41,6 +41,7 @@ import math
 import numba as nb
 import numpy as np
 
+from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
 from granflow.integrators.periodic_index import nearest_image, neighbour_band
 
 # --- SPECIALISATION BEGIN ---
@@ -468,22 +469,12 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
         wrap_body(j, pos, vel, geo, bp, offset)
         elost = 0.0
         if DISSIPATIVE:
-            elost = -(px * gx + py * gy + 0.5 * ((px * px + py * py) * 2.0 * inv_m
-                                                 + (ta * ta + tb * tb) * inv_i))
+            elost = kinetic_energy_lost(px, py, gx, gy, inv_m, inv_i, ta, tb)
             elost_total += elost
         local[0] += 1
         if RECORD:
-            k = log_k0 + local[4]
-            log_t[k] = t_abs
-            log_i[k] = i
-            log_j[k] = j
-            log_p[k, 0] = px
-            log_p[k, 1] = py
-            log_r[k, 0] = rx
-            log_r[k, 1] = ry
-            log_c[k, 0] = cax
-            log_c[k, 1] = cay
-            log_e[k] = elost
+            log_collision(log_k0 + local[4], t_abs, i, j, px, py, rx, ry, cax, cay, elost,
+                          log_t, log_i, log_j, log_p, log_r, log_c, log_e)
             local[4] += 1
     # 4. overlaps left
     deepest = 0.0
