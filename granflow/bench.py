@@ -75,10 +75,19 @@ _CHILD = ("import time; t0 = time.perf_counter()\n"
 
 
 def add_arguments(parser):
-    """Register the bench flags on an argparse parser."""
+    """Register the bench flags on an argparse parser (the speed bench, and
+    ``accuracy``: ``granflow.bench_accuracy``)."""
+    from . import bench_accuracy
+
+    parser.add_argument("suite", nargs="?", choices=("speed", "accuracy"), default="speed",
+                        help="speed (default): collisions per second against the C "
+                             "yardstick; accuracy: Retrospective against EventDriven "
+                             "(docs/accuracy.md)")
     parser.add_argument("--json", action="store_true", help="one JSON object per line")
     parser.add_argument("--quick", action="store_true",
-                        help=f"only N <= {QUICK_MAX_N} cases (under two minutes)")
+                        help=f"speed: only N <= {QUICK_MAX_N} cases (under two minutes); "
+                             "accuracy: 2 scenes, 2 steps (under 10 minutes)")
+    bench_accuracy.add_arguments(parser)
     parser.add_argument("--compare-c", action="store_true",
                         help="also run the C yardstick (../shared/yardstick from the "
                              "repository root, or $GRANFLOW_YARDSTICK) and print granflow/C")
@@ -311,6 +320,15 @@ def _measure(spec, seconds, cache_dir, compile_s):
 
 def main(args):
     """Run the selected cases; one line (or JSON object) per case on stdout."""
+    if args.suite == "accuracy":
+        if args.compare_c or args.case or args.seconds is not None:
+            raise GranflowError("--compare-c, --case and --seconds belong to the speed "
+                                "bench; granflow bench accuracy takes --quick, --json, --out")
+        from .bench_accuracy import main as accuracy_main
+
+        return accuracy_main(args)
+    if args.out:
+        raise GranflowError("--out belongs to granflow bench accuracy")
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):
         raise GranflowError(f"--seconds must be > 0, got {args.seconds!r}")
     seconds = args.seconds or TIMED_S["quick" if args.quick else "full"]

@@ -8,7 +8,8 @@
 ``granflow summary run.h5 [--json]``   every result with its error.
 ``granflow snapshot run.h5 -o snap.png``  the bodies, to scale, with their images.
 ``granflow profiles run.h5 -o prof.png``  profiles across the channel (figure 3).
-``granflow bench``  speed benchmarks (``granflow bench --help``).
+``granflow bench``  speed benchmarks; ``granflow bench accuracy`` speed against error
+    of the two integrators (``granflow bench --help``).
 
 Keys and defaults of ``run``: ``granflow.config``. Bad input: one line on stderr and
 exit code 2.
@@ -175,7 +176,7 @@ def _parser():
         p.add_argument("-o", "--output", default=f"{name}.png", help="image file")
     from .bench import add_arguments
 
-    add_arguments(sub.add_parser("bench", help="speed benchmarks"))
+    add_arguments(sub.add_parser("bench", help="speed and accuracy benchmarks"))
     return parser
 
 

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 import granflow as gf
 from granflow.contact import Body, gap, time_to_contact
@@ -172,3 +172,58 @@ def test_tiny_angular_velocity_at_rest(spin):
     a = Body([2.0, 0.0], [0.0, 0.0], 1.0, 0.0)
     b = Body([0.0, 0.0], [0.0, 0.0], 0.0, spin)
     assert time_to_contact(db, a, db, b, 1.0) == math.inf
+
+
+def _pair_f_and_slope(sa, a, sb, b, ts):
+    """f = |d|^2 - sigma^2 and f' = 2 d . d' of every disk pair (rows) of the freely
+    moving bodies at the times ts (columns); d' = v_a + w_a x (R_a o) - v_b - w_b x
+    (R_b o')."""
+    ts = np.atleast_1d(np.asarray(ts, float))
+
+    def disks(shape, body):
+        th = body.angle + body.angular_velocity * ts
+        c, s = np.cos(th), np.sin(th)
+        for o, dia in zip(shape.offsets, np.broadcast_to(shape.diameters,
+                                                         len(shape.offsets))):
+            r = np.stack([c * o[0] - s * o[1], s * o[0] + c * o[1]])
+            pos = body.position[:, None] + body.velocity[:, None] * ts + r
+            vel = body.velocity[:, None] + body.angular_velocity * np.stack([-r[1], r[0]])
+            yield pos, vel, dia
+
+    f, fp = [], []
+    for pa, va, da in disks(sa, a):
+        for pb, vb, db in disks(sb, b):
+            d, dv, sigma = pa - pb, va - vb, 0.5 * (da + db)
+            f.append((d * d).sum(axis=0) - sigma * sigma)
+            fp.append(2.0 * (d * dv).sum(axis=0))
+    return np.array(f), np.array(fp)
+
+
+# about one drawn configuration in seven has every overlapping disk pair receding
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(shape=gst.dumbbells(min_aspect=0.2), b=gst.bodies(extent=1.0, spin=6.0),
+       dist=gst.reals(0.0, 0.5), phi=gst.angles(), speed=gst.reals(0.05, 3.0),
+       wa=gst.spins(6.0), tha=gst.angles())
+def test_deep_overlap_receding_is_stepped_not_crawled(shape, b, dist, phi, speed, wa, tha):
+    """Bodies overlapping deeply (as a fixed-step Retrospective leaves them) and
+    receding: the first time some disk pair overlaps and approaches is found, as
+    sampled by brute force on f and f' of every disk pair. (The search used to crawl
+    through the overlap in its smallest step, ~1e-6: minutes per call.)"""
+    u = np.array([math.cos(phi), math.sin(phi)])
+    a = Body(b.position + dist * shape.diameters.min() * u, b.velocity + speed * u, tha,
+             wa)
+    f0, fp0 = _pair_f_and_slope(shape, a, shape, b, 0.0)
+    assume(f0.min() < -0.05 * shape.diameters.min() ** 2)  # some pair deep inside
+    assume(np.all(fp0[f0 <= 0.0] > 1e-3))                   # every overlapping pair receding
+    t_max = 2.0
+    t_e = time_to_contact(shape, a, shape, b, t_max)
+    ts = np.linspace(0.0, t_max, 4001)
+    f, fp = _pair_f_and_slope(shape, a, shape, b, ts)
+    hits = ts[np.any((f <= 0.0) & (fp < 0.0), axis=0)]
+    if math.isfinite(t_e):
+        # a contact or an approaching overlap there, and none sampled before it
+        fe, fpe = _pair_f_and_slope(shape, a, shape, b, t_e)
+        assert np.any((fe <= 1e-10) & (fpe < 0.0)), (fe, fpe)
+        assert len(hits) == 0 or hits[0] >= t_e - ts[1]
+    else:
+        assert len(hits) == 0, f"missed the approaching overlap at t = {hits[0]}"

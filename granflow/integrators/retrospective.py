@@ -5,9 +5,10 @@ it: advance every body by dt as if alone, find the pairs that now overlap, solve
 each its contact time inside the step, treat in time order only the first collision of
 each body (dropping secondary ones), rewind each pair to contact, collide, advance to the
 step end; if an overlap remains, restart the step with dt halved, and let dt grow back
-(doubling, up to the given dt) after successful steps. The compiled loop is
-``retrospective_loop.py``, specialised per scene by ``granflow.codegen`` from the same
-``Shape``, ``CollisionRule`` and ``Boundary`` kernels as ``EventDriven``.
+(doubling, up to the given dt) after ``grow_after`` successful steps in a row. The
+compiled loop is ``retrospective_loop.py``, specialised per scene by
+``granflow.codegen`` from the same ``Shape``, ``CollisionRule`` and ``Boundary``
+kernels as ``EventDriven``.
 
 It is approximate, and counts what it gets wrong (``engine.counters``):
 
@@ -58,12 +59,19 @@ def loop_for(scene, record, diagnose):
     return specialised("integrators/retrospective_loop.py", kernels, flags)
 
 
-def _non_negative_int(name):
-    def convert(value):
-        if isinstance(value, bool) or int(value) != value or value < 0:
-            raise ParameterError(f"{name} must be an integer >= 0, got {value!r}")
-        return int(value)
-    return convert
+def _int_at_least(lowest):
+    def checker(name):
+        def convert(value):
+            if isinstance(value, bool) or int(value) != value or value < lowest:
+                raise ParameterError(f"{name} must be an integer >= {lowest}, got "
+                                     f"{value!r}")
+            return int(value)
+        return convert
+    return checker
+
+
+_non_negative_int = _int_at_least(0)
+_positive_int = _int_at_least(1)
 
 
 @attrs.frozen
@@ -71,8 +79,13 @@ class Retrospective(Integrator):
     """Retrospective collision detection with time step ``dt`` (time units).
 
     adaptive: halve a step that leaves an overlap and retry (down to
-    dt / 2^max_halvings), and double the step back towards dt after each success;
-    False keeps dt fixed and only counts the overlaps. diagnose: audit every step for
+    dt / 2^max_halvings), and double the step back towards dt after ``grow_after``
+    accepted steps in a row; False keeps dt fixed and only counts the overlaps.
+    grow_after: 2 by default. Measured on 216 sheared dumbbells (L/D 1, e 0.8, dt 0.02
+    and 0.2, CPU time per unit strain): at area fraction 0.7, 1.68 s with 1 (every
+    other attempt fails: 2.0 attempts per step), 1.47-1.60 s with 2 (1.42), 1.6-1.7 s
+    with 4, 1.9-2.2 s with 8, 4.4-4.8 s with 64 (the step stays small too long); at
+    area fraction 0.3 the same order, within 10 %. diagnose: audit every step for
     missed collisions (``counters["missed"]``). log_capacity: collisions buffered in
     compiled code before they are handed to Python.
     """
@@ -83,6 +96,7 @@ class Retrospective(Integrator):
     max_halvings: int = attrs.field(default=30, converter=_non_negative_int(
         "max_halvings"))
     diagnose: bool = attrs.field(default=True, converter=bool)
+    grow_after: int = attrs.field(default=2, converter=_positive_int("grow_after"))
     log_capacity: int = attrs.field(default=1 << 16, converter=int)
 
     def bind(self, scene, state):
@@ -93,7 +107,8 @@ class Retrospective(Integrator):
 
     def to_dict(self):
         return {"type": "Retrospective", "dt": self.dt, "adaptive": self.adaptive,
-                "max_halvings": self.max_halvings, "diagnose": self.diagnose}
+                "max_halvings": self.max_halvings, "diagnose": self.diagnose,
+                "grow_after": self.grow_after}
 
 
 class RetrospectiveEngine(CheckpointArrays):
@@ -124,6 +139,7 @@ class RetrospectiveEngine(CheckpointArrays):
         self.fs[R.F_DT_MIN] = integrator.dt * 0.5 ** integrator.max_halvings
         self.ic = np.zeros(R.NCOUNT, np.int64)
         self.ic[R.I_ADAPTIVE] = int(integrator.adaptive)
+        self.ic[R.I_GROW_AFTER] = integrator.grow_after
         self._setup(scene)
         pairs = self.overlapping_pairs()
         if pairs:

@@ -23,9 +23,9 @@ One attempt at a step of length h from the step start (arrays ``*0``):
    secondary collision;
 4. if an overlap (gap below -tol) remains, the attempt is abandoned: with ``adaptive``
    the step restarts from its start with h halved (down to dt / 2^max_halvings, where
-   the step is accepted as it is), and after every accepted full step the step doubles
-   back up to the user's dt; without ``adaptive`` the step is accepted and the overlap
-   counted.
+   the step is accepted as it is), and after ``grow_after`` accepted steps in a row
+   without an overlap the step doubles back up to the user's dt; without ``adaptive``
+   the step is accepted and the overlap counted.
 5. with DIAGNOSE, an accepted step is audited: every pair whose trajectories (free
    flights between at most one collision per body) came within range is searched for a
    contact inside the step with ``time_to_contact``; one found in a pair not
@@ -91,7 +91,9 @@ I_GRAZE = 9       # executed contacts found not approaching (no impulse)
 I_LOG = 10        # entries in the collision log
 I_LIMIT = 11      # steps accepted at the smallest step with an overlap left
 I_ADAPTIVE = 12   # 1 if adaptive
-NCOUNT = 13
+I_STREAK = 13     # accepted steps in a row without an overlap at the current step
+I_GROW_AFTER = 14  # the step doubles after this many accepted steps in a row
+NCOUNT = 15
 
 
 @nb.njit(cache=True)
@@ -526,6 +528,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, lastc,
             if local[5] == 0 or not adaptive or 0.5 * h < fs[F_DT_MIN]:
                 break
             ic[I_HALVINGS] += 1
+            ic[I_STREAK] = 0
             h *= 0.5
             last = False
             fs[F_DT] = h
@@ -562,9 +565,12 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, lastc,
             t = t_stop
         else:
             t += h
-            if adaptive and local[5] == 0:
-                grown = 2.0 * fs[F_DT]
-                fs[F_DT] = grown if grown < fs[F_DT_USER] else fs[F_DT_USER]
+            if adaptive and local[5] == 0 and fs[F_DT] < fs[F_DT_USER]:
+                ic[I_STREAK] += 1
+                if ic[I_STREAK] >= ic[I_GROW_AFTER]:
+                    ic[I_STREAK] = 0
+                    grown = 2.0 * fs[F_DT]
+                    fs[F_DT] = grown if grown < fs[F_DT_USER] else fs[F_DT_USER]
     fs[F_T] = t
     for i in range(n):
         lastc[i] -= t

@@ -38,7 +38,10 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     near a simple root). Contact: some pair with f <= F_TOL sigma^2 and approaching.
     A pair within that tolerance but not approaching (grazing, or a rounding-deep
     overlap receding) is stepped past keeping f > -F_TOL sigma^2, by at least
-    sqrt(2 F_TOL sigma_min^2 / F2).
+    sqrt(2 F_TOL sigma_min^2 / F2). A deeper overlap receding (which only an
+    approximate integrator leaves, e.g. Retrospective with a fixed step) cannot turn
+    into an approach before f' has fallen to the approach threshold, so it is stepped
+    by (f' + threshold) / F2 (at least the smallest step), not crawled through.
     """
     ka = int(pa[0])
     kb = int(pb[0])
@@ -113,9 +116,13 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
                 fp = 2.0 * (dx * (vx - wa * pay + wb * pby) + dy * (vy + wa * pax - wb * pbx))
                 f_tol = F_TOL * sigma * sigma
                 if f <= f_tol:
-                    if fp < -APPROACH_TOL * 2.0 * sigma * vmax:
+                    approach = APPROACH_TOL * 2.0 * sigma * vmax
+                    if fp < -approach:
                         return t
-                    s = safe_step(f + f_tol, fp, f2) if f + f_tol > 0.0 else min_step
+                    if f + f_tol > 0.0:
+                        s = safe_step(f + f_tol, fp, f2)
+                    else:  # overlapping, receding: not before f' can fall to -approach
+                        s = (fp + approach) / f2
                     s = max(s, min_step)
                 else:
                     s = safe_step(f, fp, f2)
