@@ -214,3 +214,28 @@ def test_invalid_parameters_and_initial_overlap():
     with pytest.raises(gf.OverlapError, match=r"\(0, 1\)"):
         gf.Simulation(_scene(gf.Disk()), st, Retrospective(0.1))
     assert Retrospective(0.1).to_dict()["type"] == "Retrospective"
+
+
+def test_an_inherited_overlap_does_not_stall_the_halving():
+    """Two dumbbells left overlapping by 0.1 D (as a step accepted at the smallest
+    step leaves them) and receding at relative speed 1: no shorter step can remove that
+    overlap, so it must not halve the step. It used to halve down to dt /
+    2^max_halvings and stay there until the pair separated: here 0.1 time units in
+    steps of 1e-2 / 2^10, 10^4 steps instead of 10; with the default 30 halvings, a
+    stall (a run at area fraction 0.7 made no progress for 15 minutes)."""
+    shape = gf.FusedDisks.dumbbell(1.0)
+    scene = _scene(shape)
+    state = gf.State(np.array([[5.0, 5.0], [10.0, 5.0]]), np.zeros((2, 2)),
+                     np.zeros(2), np.zeros(2), np.array([20.0, 20.0]))
+    integrator = Retrospective(0.01, max_halvings=10)
+    ck = gf.Simulation(scene, state, integrator).checkpoint()
+    ck["pos"][1] = [5.0 + 1.9, 5.0]         # end disks 0.9 apart: overlap 0.1 D
+    ck["vel"][:] = [[-0.5, 0.0], [0.5, 0.0]]  # receding
+    sim = gf.Simulation.from_checkpoint(scene, ck, integrator)
+    assert len(find_overlaps(scene, sim.state)) == 1
+    sim.advance(1.0, record=False)
+    c = sim.counters
+    assert c["halvings"] == 0 and c["at_smallest_step"] == 0
+    assert c["steps"] == 100 and c["collisions"] == 0
+    assert 9 <= c["overlap_steps"] <= 11    # separating takes 0.1 / 1 = 10 steps
+    assert not find_overlaps(scene, sim.state)

@@ -25,7 +25,12 @@ One attempt at a step of length h from the step start (arrays ``*0``):
    the step restarts from its start with h halved (down to dt / 2^max_halvings, where
    the step is accepted as it is), and after ``grow_after`` accepted steps in a row
    without an overlap the step doubles back up to the user's dt; without ``adaptive``
-   the step is accepted and the overlap counted.
+   the step is accepted and the overlap counted. An inherited overlap - a pair that
+   overlaps through the whole step without a contact in it (it overlapped at the step
+   start, left so by an accepted step, and recedes) - is counted but does not halve
+   the step, since no shorter step removes it (unless the step's collisions pushed the
+   pair deeper); halving for it used to shrink every following step to the smallest
+   one until the pair separated, a stall.
 5. with DIAGNOSE, an accepted step is audited: every pair whose trajectories (free
    flights between at most one collision per body) came within range is searched for a
    contact inside the step with ``time_to_contact``; one found in a pair not
@@ -352,7 +357,8 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
     """One attempt at the step [t0, t0 + h] from the step-start arrays ``*0``.
 
     Leaves the end state in pos, vel, ang, angv and the attempt's counts in ``local``
-    (collisions, dropped, no-root, grazing, log entries, overlapping pairs left);
+    (collisions, dropped, no-root, grazing, log entries, overlapping pairs left that a
+    shorter step could remove, all overlapping pairs left);
     returns (deepest overlap left, energy lost).
     """
     n = pos.shape[0]
@@ -388,10 +394,14 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
     ct = np.empty(m)
     cidx = np.empty(m, np.int64)
     nc = 0
+    inherited = np.empty(m, np.int64)  # overlapping pairs with no contact in the step
+    inherited_gap = np.empty(m)        # and their gap after the free flight
+    ninh = 0
     for p in range(m):
         i = pi[p]
         j = pj[p]
-        if shape_gap(sp, sp, prx[p], pry[p], ang[i], ang[j]) < -tol:
+        g_free = shape_gap(sp, sp, prx[p], pry[p], ang[i], ang[j])
+        if g_free < -tol:
             vx = vel[i, 0] - vel[j, 0] - psv[p]
             vy = vel[i, 1] - vel[j, 1]
             wi = angv[i] if ROTATING else 0.0
@@ -404,6 +414,9 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
                 nc += 1
             else:
                 local[2] += 1
+                inherited[ninh] = p
+                inherited_gap[ninh] = g_free
+                ninh += 1
     # 3. first collision of each body, in time order
     order = np.argsort(ct[:nc], kind="mergesort")
     inv_m = 1.0 / sp[1]
@@ -478,14 +491,25 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
             log_collision(log_k0 + local[4], t_abs, i, j, px, py, rx, ry, cax, cay, elost,
                           log_t, log_i, log_j, log_p, log_r, log_c, log_e)
             local[4] += 1
-    # 4. overlaps left
+    # 4. overlaps left: all of them (local[6]), and those a shorter step can remove
+    # (local[5]): not an inherited pair (overlapping through the whole step without a
+    # contact: it already overlapped at the step start, as an accepted step can leave
+    # it) unless collisions in the step pushed it deeper
     deepest = 0.0
     if nc > 0 or local[2] > 0:
         ov_i, ov_j, ov_g = overlapping(sp, bp, pos, ang, geo, offset, head, nxt, tol)
-        local[5] = len(ov_i)
+        local[6] = len(ov_i)
         for q in range(len(ov_i)):
             if -ov_g[q] > deepest:
                 deepest = -ov_g[q]
+            fixable = True
+            for k in range(ninh):
+                p = inherited[k]
+                if pi[p] == ov_i[q] and pj[p] == ov_j[q]:
+                    fixable = ov_g[q] < inherited_gap[k] - tol
+                    break
+            if fixable:
+                local[5] += 1
     return deepest, elost_total
 
 
@@ -497,7 +521,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, lastc,
     its end), or until the log has no room for another step (status 1)."""
     n = pos.shape[0]
     log_cap = len(log_t)
-    local = np.zeros(6, np.int64)
+    local = np.zeros(7, np.int64)
     adaptive = ic[I_ADAPTIVE] != 0
     t = 0.0
     while t < t_stop:
@@ -549,11 +573,11 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, lastc,
         ic[I_NOROOT] += local[2]
         ic[I_GRAZE] += local[3]
         ic[I_LOG] += local[4]
-        if local[5] > 0:
+        if local[6] > 0:
             ic[I_OVSTEPS] += 1
-            ic[I_OVPAIRS] += local[5]
-            if adaptive:
-                ic[I_LIMIT] += 1
+            ic[I_OVPAIRS] += local[6]
+        if local[5] > 0 and adaptive:
+            ic[I_LIMIT] += 1
         if deepest > fs[F_MAXOV]:
             fs[F_MAXOV] = deepest
         if DISSIPATIVE:
