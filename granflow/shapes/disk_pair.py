@@ -33,6 +33,32 @@ def rotate(theta, x, y):
     return c * x - s * y, s * x + c * y
 
 
+SERIES_MAX = 0.5  # |x| (radians) up to which ``turned`` sums the Taylor series
+
+
+@nb.njit(inline="always")
+def turned(c0, s0, x):
+    """cos and sin of theta0 + x (radians), from c0 = cos theta0 and s0 = sin theta0.
+
+    For |x| <= SERIES_MAX, cos x and sin x are their Taylor series to x^16 and x^15
+    (truncation error below 0.5^17 / 17! = 2e-20, under rounding), about three times
+    cheaper than two libm calls; beyond, math.cos and math.sin. Then the addition
+    formulas cos(theta0 + x) = c0 cos x - s0 sin x, sin(theta0 + x) = s0 cos x + c0 sin x.
+    """
+    if -SERIES_MAX <= x <= SERIES_MAX:
+        x2 = x * x
+        sx = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (
+            -1.0 / 5040.0 + x2 * (1.0 / 362880.0 + x2 * (-1.0 / 39916800.0 + x2 * (
+                1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))))
+        cx = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (
+            1.0 / 40320.0 + x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (
+                -1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0))))))))
+    else:
+        cx = math.cos(x)
+        sx = math.sin(x)
+    return c0 * cx - s0 * sx, s0 * cx + c0 * sx
+
+
 @nb.njit
 def translating_root(dx, dy, vx, vy, sig2, t_max):
     """Earliest root in [0, t_max] of |d + v t|^2 = sigma^2 (exact), inf if none.
@@ -59,8 +85,13 @@ def translating_root(dx, dy, vx, vy, sig2, t_max):
 
 @nb.njit(inline="always")
 def safe_step(f, fp, f2):
-    """Smallest positive root s of f + fp s - f2 s^2 / 2 = 0, for f > 0 (stable form)."""
-    return 2.0 * f / (math.sqrt(fp * fp + 2.0 * f2 * f) - fp)
+    """Smallest positive root s of f + fp s - f2 s^2 / 2 = 0, for f > 0 and f2 > 0, in
+    the form without cancellation for the sign of fp (receding, fp > 0: (fp + root) /
+    f2; approaching: 2 f / (root - fp); root = sqrt(fp^2 + 2 f2 f))."""
+    root = math.sqrt(fp * fp + 2.0 * f2 * f)
+    if fp > 0.0:
+        return (fp + root) / f2
+    return 2.0 * f / (root - fp)
 
 
 @nb.njit

@@ -17,7 +17,8 @@ import numpy as np
 from .._validate import finite, positive
 from ..errors import ParameterError
 from .base import Shape, ShapeKernels
-from .disk_pair import APPROACH_TOL, F_TOL, pair_gap, safe_step, translating_root
+from .disk_pair import (APPROACH_TOL, F_TOL, pair_gap, safe_step, translating_root,
+                        turned)
 from .disk_union import union_moments
 
 HEADER = 4  # k, mass, inertia, bounding radius
@@ -29,16 +30,20 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
 
     Without rotation: the smallest exact quadratic root over all disk pairs. With
     rotation, one search over all disk pairs at once (every pair's f evaluated from
-    the same two rotations per step), which is Frenkel's search applied to
-    min_pq f_pq(t): inside the window |r + v t| <= reach (no disk pair touches outside
-    it; reach = max sigma + max |a| + max |b|), every pair has |f''| <= F2 =
-    2 (V^2 + (reach + max |a| + max |b|) A), V = |v| + |wa| max|a| + |wb| max|b|,
-    A = wa^2 max|a| + wb^2 max|b|. From t no pair's root lies before t + s, s the
-    smallest over pairs of the positive root of f + f' s - F2 s^2 / 2 (Newton from above
-    near a simple root). Contact: some pair with f <= F_TOL sigma^2 and approaching.
-    A pair within that tolerance but not approaching (grazing, or a rounding-deep
-    overlap receding) is stepped past keeping f > -F_TOL sigma^2, by at least
-    sqrt(2 F_TOL sigma_min^2 / F2).
+    the same two rotations per step, each turned from the start angle by ``turned``),
+    which is Frenkel's search applied to min_pq f_pq(t): inside the window
+    |r + v t| <= reach (no disk pair touches outside it; reach = max sigma + max |a| +
+    max |b|), |d| <= reach + max |a| + max |b| and |d''| <= A = wa^2 max|a| + wb^2 max|b|,
+    so every pair has f'' = 2 |d'|^2 + 2 d . d'' >= -F2, F2 = 2 (reach + max |a| +
+    max |b|) A. From t no pair's root lies before t + s, s the smallest over pairs of
+    the positive root of f + f' s - F2 s^2 / 2 (Newton from above near a simple root);
+    a pair's root is solved for only if its bound is negative at the smallest s so far.
+    Contact: some pair with f <= F_TOL sigma^2 and approaching. A pair within that
+    tolerance but not approaching (grazing, or a rounding-deep overlap receding) is
+    stepped past keeping f > -F_TOL sigma^2, by at least
+    sqrt(2 F_TOL sigma_min^2 / (2 V^2 + F2)), V = |v| + |wa| max|a| + |wb| max|b|
+    (|f''| <= 2 V^2 + F2, so a pair not approaching loses at most about F_TOL sigma^2
+    in that step).
     """
     ka = int(pa[0])
     kb = int(pb[0])
@@ -58,7 +63,7 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     v2 = vx * vx + vy * vy
     vmax = math.sqrt(v2) + spin
     reach = sig_max + la + lb
-    f2 = 2.0 * (vmax * vmax + (reach + la + lb) * (wa * wa * la + wb * wb * lb))
+    f2 = 2.0 * (reach + la + lb) * (wa * wa * la + wb * wb * lb)
     if spin == 0.0 or f2 == 0.0:  # no rotation, or so slow that its bound underflows
         best = math.inf
         ca, sa = math.cos(tha), math.sin(tha)
@@ -93,11 +98,13 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
         return math.inf
     if lo > hi:
         return math.inf
-    min_step = math.sqrt(2.0 * F_TOL * sig_min * sig_min / f2)
+    min_step = math.sqrt(2.0 * F_TOL * sig_min * sig_min / (2.0 * vmax * vmax + f2))
+    ca0, sa0 = math.cos(tha), math.sin(tha)
+    cb0, sb0 = math.cos(thb), math.sin(thb)
     t = lo
     while t <= hi:
-        ca, sa = math.cos(tha + wa * t), math.sin(tha + wa * t)
-        cb, sb = math.cos(thb + wb * t), math.sin(thb + wb * t)
+        ca, sa = turned(ca0, sa0, wa * t)
+        cb, sb = turned(cb0, sb0, wb * t)
         step = math.inf
         for p in range(ka):
             pax = ca * pa[HEADER + 3 * p] - sa * pa[HEADER + 3 * p + 1]
@@ -116,10 +123,11 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
                     if fp < -APPROACH_TOL * 2.0 * sigma * vmax:
                         return t
                     s = safe_step(f + f_tol, fp, f2) if f + f_tol > 0.0 else min_step
-                    s = max(s, min_step)
-                else:
-                    s = safe_step(f, fp, f2)
-                step = min(step, s)
+                    step = min(step, max(s, min_step))
+                elif step == math.inf or f + step * (fp - 0.5 * f2 * step) < 0.0:
+                    # this pair's root s comes before the step so far (its lower bound
+                    # f + f' s - F2 s^2 / 2 is negative there): only then solve for s
+                    step = min(step, safe_step(f, fp, f2))
         t += step
     return math.inf
 
