@@ -37,9 +37,11 @@ Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 import math
 
 import numba as nb
+import numpy as np
 
 from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
-from granflow.integrators.periodic_index import nearest_image, neighbour_band, wrap_index
+from granflow.integrators.periodic_index import (image_multiple, nearest_image,
+                                                  neighbour_band, wrap_index)
 
 # --- SPECIALISATION BEGIN ---
 from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
@@ -59,6 +61,8 @@ CELL_MARGIN = 1e-9  # extra reach (in cells) of the windows searched in sliding 
 SCAN_ALL = 0
 SCAN_RIGHT = 1
 SCAN_LEFT = 2
+N_CAND = 64  # rows of the candidate buffer of predict_collisions (more are searched at once)
+CAND_COLS = 9
 
 # indices into the float scalars array ``fs``
 F_T = 0            # current time
@@ -254,9 +258,23 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
     cr_kind[i] = kind
 
 
+@nb.njit(cache=True, inline="always")
+def keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj, wj, j, ky, cnt, best, ev_j, ev_cnt,
+                 ev_ky):
+    """Search the pair (i, j) up to the candidate time ``best``; if it touches earlier,
+    make j (seen through image row ky) the candidate of i. Returns the new best."""
+    dt = shape_time_to_contact(sp, sp, rx, ry, vx, vy, thi, wi, thj, wj, best - t)
+    if t + dt < best:
+        ev_j[i] = j
+        ev_cnt[i] = cnt[j]
+        ev_ky[i] = ky
+        return t + dt
+    return best
+
+
 @nb.njit(cache=True)
 def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
-                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns):
+                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns, cand):
     """Scan the neighbour cells of body i and keep its earliest collision candidate.
 
     Starts from the current candidate ev_t[i] (set it to inf for a full re-prediction).
@@ -264,6 +282,13 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
     into reach (SCAN_RIGHT after x+, SCAN_LEFT after x-). That suffices: the window
     searched in a sliding band only shrinks as time goes on (it ends at the re-base),
     so the cells scanned before the crossing still cover the rest of the stencil.
+
+    Rotating shapes: each neighbour whose bounding circle comes within range before the
+    current candidate (at t + t_in, t_in = 0 if it is within range now) goes into
+    ``cand`` (rows [t_in, rx, ry, vx, vy, th_j, w_j, j, ky], up to len(cand) of them,
+    further ones are searched at once); they are then searched in order of t_in, each up
+    to the earliest contact found so far, until t_in passes it (no later one can touch
+    earlier). Non-rotating shapes: the kernel is that bounding test itself.
     """
     lx = geo[0]
     ly = geo[1]
@@ -285,6 +310,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
     if SHEARED:
         offset += geo[6] * ly * t
     best = ev_t[i]
+    n_cand = 0
     for db in range(-1, 2):
         bb, ky = neighbour_band(b, db, ny)
         c_lo = a - 1
@@ -309,40 +335,57 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                 if j != i or ky != 0 or cc != a:
                     dtj = t - tloc[j]
                     rx = xi - (pos[j, 0] + vel[j, 0] * dtj + sx)
-                    rx -= lx * math.floor((rx - expect) / lx + 0.5)
+                    rx -= image_multiple(rx - expect, lx)
                     ry = yi - (pos[j, 1] + vel[j, 1] * dtj + sy)
                     vx = vel[i, 0] - vel[j, 0] - svx
                     vy = vel[i, 1] - vel[j, 1]
-                    horizon = best - t
-                    # bounding circles: skip pairs that cannot come within range in time
-                    # (for non-rotating shapes the kernel is this test itself)
-                    r2 = rx * rx + ry * ry
-                    rv = rx * vx + ry * vy
-                    ok = True
-                    if ROTATING and r2 > rng * rng:
-                        if rv >= 0.0:
-                            ok = False
-                        else:
-                            v2 = vx * vx + vy * vy
-                            disc = rv * rv - v2 * (r2 - rng * rng)
-                            if disc < 0.0:
-                                ok = False
-                            elif (r2 - rng * rng) / (-rv + math.sqrt(disc)) > horizon:
-                                ok = False
-                    if ok:
-                        thj = 0.0
-                        wj = 0.0
-                        if ROTATING:
+                    if ROTATING:
+                        # bounding circles: the time t_in they come within range
+                        r2 = rx * rx + ry * ry
+                        t_in = 0.0
+                        if r2 > rng * rng:
+                            rv = rx * vx + ry * vy
+                            t_in = INF
+                            if rv < 0.0:
+                                disc = rv * rv - (vx * vx + vy * vy) * (r2 - rng * rng)
+                                if disc >= 0.0:
+                                    t_in = (r2 - rng * rng) / (-rv + math.sqrt(disc))
+                        if t_in < INF and t_in <= best - t:
                             thj = ang[j] + angv[j] * dtj
-                            wj = angv[j]
-                        dt = shape_time_to_contact(sp, sp, rx, ry, vx, vy, thi, wi, thj,
-                                                   wj, horizon)
-                        if t + dt < best:
-                            best = t + dt
-                            ev_j[i] = j
-                            ev_cnt[i] = cnt[j]
-                            ev_ky[i] = ky
+                            if n_cand < len(cand):
+                                row = cand[n_cand]
+                                row[0] = t_in
+                                row[1] = rx
+                                row[2] = ry
+                                row[3] = vx
+                                row[4] = vy
+                                row[5] = thj
+                                row[6] = angv[j]
+                                row[7] = j
+                                row[8] = ky
+                                n_cand += 1
+                            else:
+                                best = keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj,
+                                                    angv[j], j, ky, cnt, best, ev_j, ev_cnt,
+                                                    ev_ky)
+                    else:
+                        best = keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, 0.0, 0.0, j,
+                                            ky, cnt, best, ev_j, ev_cnt, ev_ky)
                 j = nxt[j]
+    if ROTATING:
+        while n_cand > 0:
+            k = 0
+            for q in range(1, n_cand):
+                if cand[q, 0] < cand[k, 0]:
+                    k = q
+            row = cand[k]
+            if row[0] > best - t:
+                break
+            best = keep_earlier(i, t, sp, row[1], row[2], row[3], row[4], thi, wi, row[5],
+                                row[6], int(row[7]), int(row[8]), cnt, best, ev_j, ev_cnt,
+                                ev_ky)
+            n_cand -= 1
+            cand[k, :] = cand[n_cand, :]
     ev_t[i] = best
 
 
@@ -479,12 +522,13 @@ def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
                 fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m):
     """Full prediction for every body, then rebuild the tree."""
     n = len(tloc)
+    cand = np.empty((N_CAND, CAND_COLS))
     for i in range(n):
         ev_t[i] = INF
     for i in range(n):
         predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
-                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
+                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL, cand)
     tree_build(tree, tkey, ev_t, cr_t, m, n)
 
 
@@ -588,6 +632,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
     """Process events until t_stop (then every body is synchronised and time re-based to
     t_stop), until the collision log is full, or until collapse. Returns the status."""
     log_cap = len(log_t)
+    cand = np.empty((N_CAND, CAND_COLS))
     while True:
         if RECORD and ic[I_LOG] >= log_cap:
             return 1
@@ -612,7 +657,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             columns = SCAN_RIGHT if kind == 0 else (SCAN_LEFT if kind == 1 else SCAN_ALL)
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns)
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
+                               cand)
             tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
         j = ev_j[i]
@@ -620,7 +666,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             ic[I_STALE] += 1
             ev_t[i] = INF
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
+                               cand)
             tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
         collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
@@ -631,7 +678,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         for b in (i, j):
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL)
+                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
+                               cand)
             tree_update(tree, tkey, ev_t, cr_t, m, b)
         if collapsed:
             return 2

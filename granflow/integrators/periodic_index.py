@@ -37,6 +37,20 @@ def nearest_image(dx, lx):
 
 
 @nb.njit(inline="always")
+def image_multiple(dx, lx):
+    """The multiple of lx nearest to dx, lx round(dx / lx) (by comparisons when
+    |dx| < 1.5 lx, else lx floor(dx / lx + 1/2)), so that dx minus it is in [-lx/2, lx/2]."""
+    half = 0.5 * lx
+    if -half <= dx <= half:
+        return 0.0
+    if half < dx < 3.0 * half:
+        return lx
+    if -3.0 * half < dx < -half:
+        return -lx
+    return lx * math.floor(dx / lx + 0.5)
+
+
+@nb.njit(inline="always")
 def neighbour_band(b, db, ny):
     """Band b + db wrapped into [0, ny), and the image row ky (-1, 0, 1) it is seen
     through from band b."""
