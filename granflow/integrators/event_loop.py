@@ -284,11 +284,13 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
     so the cells scanned before the crossing still cover the rest of the stencil.
 
     Rotating shapes: each neighbour whose bounding circle comes within range before the
-    current candidate (at t + t_in, t_in = 0 if it is within range now) goes into
-    ``cand`` (rows [t_in, rx, ry, vx, vy, th_j, w_j, j, ky], up to len(cand) of them,
-    further ones are searched at once); they are then searched in order of t_in, each up
-    to the earliest contact found so far, until t_in passes it (no later one can touch
-    earlier). Non-rotating shapes: the kernel is that bounding test itself.
+    current candidate (at t + t_in) goes into ``cand`` (rows [t_in, rx, ry, vx, vy,
+    th_j, w_j, j, ky], up to len(cand) of them, further ones are searched at once); one
+    within range now gets t_in = r^2 - range^2 (- range^2 if approaching) < 0, so those
+    come first, approaching and near ones before the others. They are then searched in
+    order of t_in, each up to the earliest contact found so far, until t_in passes it
+    (no later one can touch earlier; max(t_in, 0) is a lower bound of the contact time).
+    Non-rotating shapes: the kernel is that bounding test itself.
     """
     lx = geo[0]
     ly = geo[1]
@@ -340,16 +342,19 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                     vx = vel[i, 0] - vel[j, 0] - svx
                     vy = vel[i, 1] - vel[j, 1]
                     if ROTATING:
-                        # bounding circles: the time t_in they come within range
+                        # bounding circles: the time t_in they come within range, or if
+                        # they are within range now a negative order key (approaching
+                        # ones first, then the nearer)
                         r2 = rx * rx + ry * ry
-                        t_in = 0.0
+                        rv = rx * vx + ry * vy
                         if r2 > rng * rng:
-                            rv = rx * vx + ry * vy
                             t_in = INF
                             if rv < 0.0:
                                 disc = rv * rv - (vx * vx + vy * vy) * (r2 - rng * rng)
                                 if disc >= 0.0:
                                     t_in = (r2 - rng * rng) / (-rv + math.sqrt(disc))
+                        else:
+                            t_in = r2 - rng * rng - (rng * rng if rv < 0.0 else 0.0)
                         if t_in < INF and t_in <= best - t:
                             thj = ang[j] + angv[j] * dtj
                             if n_cand < len(cand):

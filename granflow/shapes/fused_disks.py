@@ -52,13 +52,17 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     sig_max = 0.0
     sig_min = math.inf
     for p in range(ka):
-        la = max(la, math.hypot(pa[HEADER + 3 * p], pa[HEADER + 3 * p + 1]))
+        ax = pa[HEADER + 3 * p]
+        ay = pa[HEADER + 3 * p + 1]
+        la = max(la, math.sqrt(ax * ax + ay * ay))
         for q in range(kb):
             sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
             sig_max = max(sig_max, sigma)
             sig_min = min(sig_min, sigma)
     for q in range(kb):
-        lb = max(lb, math.hypot(pb[HEADER + 3 * q], pb[HEADER + 3 * q + 1]))
+        bx = pb[HEADER + 3 * q]
+        by = pb[HEADER + 3 * q + 1]
+        lb = max(lb, math.sqrt(bx * bx + by * by))
     spin = abs(wa) * la + abs(wb) * lb
     v2 = vx * vx + vy * vy
     vmax = math.sqrt(v2) + spin
