@@ -22,7 +22,10 @@ For each scene of ``SCENES`` (N = 216 dumbbells, Lees-Edwards shear rate 1, seed
    base state of these scenes is equilibrated with the largest contact time (the plain
    rule may collapse while equilibrating).
 
-Cost is CPU time (``time.process_time``: the machine is shared, so wall time measures
+A run whose CPU time passes ``RUN_BUDGET_S`` stops measuring at the next multiple of
+``BUDGET_PIECE`` strain and says so (``over_budget``): a time-stepped integrator can
+slow down without bound where collisions crowd (each body collides at most once per
+step). Cost is CPU time (``time.process_time``: the machine is shared, so wall time measures
 the neighbours too; both are reported) of the whole run including its own
 equilibration, and ``speed`` = strain run per CPU second. Measured results: S, T, p,
 nu and s_xy / p (``granflow.results.NAMES``), from the observables
@@ -55,6 +58,9 @@ RESULTS = ("S", "T", "p", "nu", "sxy_over_p")
 RELATIVE = {"T", "p", "nu"}   # results with units: errors relative to the reference
 TARGET = {"S": 0.005, "T": 0.01}
 TARGET_MAX_STRAIN = 5000.0
+#: CPU seconds after which a run stops measuring (checked every BUDGET_PIECE strain)
+RUN_BUDGET_S = {"full": 300.0, "quick": 60.0}
+BUDGET_PIECE = 2.0
 MD_BEGIN = "<!-- granflow bench accuracy: generated, begin -->"
 MD_END = "<!-- granflow bench accuracy: generated, end -->"
 
@@ -68,14 +74,14 @@ def _scene_spec(area_fraction, aspect, restitution, strain, reference_strain):
 #: (mode) -> scenes of the sweep; strains measured after OWN_EQUILIBRATE
 SCENES = {
     "full": [_scene_spec(0.3, 1.0, 0.8, 200.0, 1000.0),
-             _scene_spec(0.7, 1.0, 0.8, 60.0, 600.0),
+             _scene_spec(0.7, 1.0, 0.8, 40.0, 600.0),
              _scene_spec(0.3, 0.5, 0.6, 200.0, 1000.0),
-             _scene_spec(0.7, 0.5, 0.6, 60.0, 600.0)],
+             _scene_spec(0.7, 0.5, 0.6, 40.0, 600.0)],
     "quick": [_scene_spec(0.3, 1.0, 0.8, 40.0, 200.0),
               _scene_spec(0.7, 0.5, 0.6, 12.0, 100.0)],
 }
 #: dt / tau of the sweep
-DT_FRACTIONS = {"full": (2.0, 0.5, 0.125, 0.03125, 0.0078125), "quick": (0.5, 0.03125)}
+DT_FRACTIONS = {"full": (2.0, 0.5, 0.125, 0.03125), "quick": (0.5, 0.03125)}
 TC_SCENES = {"full": [_scene_spec(0.7, 0.5, 0.6, 200.0, 0.0),
                       _scene_spec(0.7, 1.0, 0.6, 200.0, 0.0)],
              "quick": [_scene_spec(0.7, 1.0, 0.6, 30.0, 0.0)]}
@@ -108,12 +114,13 @@ def _observables():
 class _Runner:
     """Timed runs from base states, with compilation kept out of the timings."""
 
-    def __init__(self, n=N, seed=SEED):
+    def __init__(self, n=N, seed=SEED, budget=math.inf):
         import granflow as gf
 
         self.gf = gf
         self.n = n
         self.seed = seed
+        self.budget = budget
         self._compiled = set()
 
     def base_state(self, scene, area_fraction):
@@ -137,11 +144,19 @@ class _Runner:
         self._warm(scene, state, integrator)
         sim = self.gf.Simulation(scene, state, integrator)
         cpu0, wall0 = time.process_time(), time.perf_counter()
-        record = {"n": self.n, "collapsed_at_strain": None}
+        record = {"n": self.n, "collapsed_at_strain": None, "over_budget": False}
+        measured, observables, res = 0.0, _observables(), None
         try:
-            res = sim.run(strain, equilibrate=OWN_EQUILIBRATE, sample_every=SAMPLE_EVERY,
-                          progress=False, observables=_observables(),
-                          target_error=target_error)
+            while True:
+                measured = min(strain, measured + BUDGET_PIECE)
+                res = sim.run(measured, equilibrate=OWN_EQUILIBRATE,
+                              sample_every=SAMPLE_EVERY, progress=False,
+                              observables=observables, target_error=target_error)
+                if measured >= strain or res.info["stopped_by"] == "target":
+                    break
+                if time.process_time() - cpu0 > self.budget:
+                    record["over_budget"] = True
+                    break
         except InelasticCollapse:
             record["collapsed_at_strain"] = sim.time * scene.boundary.shear_rate
             res = None
@@ -184,7 +199,7 @@ def measure(mode="full", n=N, scenes=None, dt_fractions=None, tc_scenes=None,
     dt_fractions = DT_FRACTIONS[mode] if dt_fractions is None else dt_fractions
     tc_scenes = TC_SCENES[mode] if tc_scenes is None else tc_scenes
     tc_times = TC_TIMES[mode] if tc_times is None else tc_times
-    runner = _Runner(n)
+    runner = _Runner(n, budget=RUN_BUDGET_S[mode])
     gf = runner.gf
     records = []
 
@@ -246,6 +261,8 @@ def line(r):
             f"{r['collisions_per_s']:8.3g} coll/CPU s")
     if r.get("values") is None:
         return head + cost + f"  collapsed at strain {r['collapsed_at_strain']:.3g}"
+    if r["over_budget"]:
+        cost += f"  (CPU budget spent: measured strain {r['strain']:g} only)"
     vals = "  ".join(f"{k} {_pm(*r['values'][k])}" for k in RESULTS)
     if r["section"] == "target":
         vals = f"strain {r['strain']:g} to S ± {TARGET['S']}, T ± {TARGET['T']:.0%}  " + vals
@@ -277,7 +294,8 @@ def _md_tables(records, command):
         c, e = r["counters"], r["errors"]
         out.append(
             f"| {r['scene']} | {'halving' if r['adaptive'] else 'fixed'} | "
-            f"{r['dt_over_tau']:g} | {r['dt']:.3g} | {1 / r['speed']:.3g} | "
+            f"{r['dt_over_tau']:g} | {r['dt']:.3g} | {1 / r['speed']:.3g}"
+            f"{' (budget: strain ' + format(r['strain'], 'g') + ')' if r['over_budget'] else ''} | "
             f"{r['speed_ratio_to_event_driven']:.3g} | {c['attempts'] / c['steps']:.2f} | "
             f"{c['dropped'] / max(r['collisions'], 1):.2g} | "
             f"{c['overlap_steps'] / c['steps']:.2g} | "

@@ -75,3 +75,15 @@ def test_write_keeps_the_text_around_the_generated_part(records, tmp_path):
 def test_flags_of_the_other_bench_exit_2(argv, capsys):
     assert main(argv) == 2
     assert capsys.readouterr().err.startswith("granflow: error:")
+
+
+def test_a_run_past_its_cpu_budget_stops_at_the_next_piece():
+    import granflow as gf
+
+    spec = acc._scene_spec(0.3, 1.0, 0.8, 5.0, 0.0)
+    runner = acc._Runner(n=60, budget=0.0)
+    scene = acc._scene(gf, spec)
+    r = runner.run(scene, runner.base_state(scene, 0.3), gf.EventDriven(), spec["strain"])
+    assert r["over_budget"] and math.isclose(r["strain"], acc.BUDGET_PIECE)
+    assert "CPU budget spent" in acc.line(dict(r, section="reference", scene="s",
+                                               integrator="EventDriven"))
