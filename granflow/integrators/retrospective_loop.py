@@ -26,11 +26,10 @@ One attempt at a step of length h from the step start (arrays ``*0``):
    the step is accepted as it is), and after ``grow_after`` accepted steps in a row
    without an overlap the step doubles back up to the user's dt; without ``adaptive``
    the step is accepted and the overlap counted. An inherited overlap - a pair that
-   overlaps through the whole step without a contact in it (it overlapped at the step
-   start, left so by an accepted step, and recedes) - is counted but does not halve
-   the step, since no shorter step removes it (unless the step's collisions pushed the
-   pair deeper); halving for it used to shrink every following step to the smallest
-   one until the pair separated, a stall.
+   already overlapped at the step start (left so by an accepted step, or a resting
+   contact at the tolerance) and ends it no deeper (within tol) - is counted but does
+   not halve the step, since no shorter step removes it; halving for it used to shrink
+   every following step to the smallest one until the pair separated, a stall.
 5. with DIAGNOSE, an accepted step is audited: every pair whose trajectories (free
    flights between at most one collision per body) came within range is searched for a
    contact inside the step with ``time_to_contact``; one found in a pair not
@@ -238,6 +237,26 @@ def overlapping(sp, bp, pos, ang, geo, offset, head, nxt, tol):
     return pi[keep], pj[keep], gaps[keep]
 
 
+@nb.njit(cache=True)
+def start_gap(i, j, sp, bp, pos0, ang0, geo, offset0):
+    """Gap of bodies i and j at the step start (positions pos0 in the box, shear offset
+    offset0), through the image row ky in {-1, 0, 1} that brings them closest."""
+    lx = geo[G_LX]
+    ly = geo[G_LY]
+    best = INF
+    bx = 0.0
+    by = 0.0
+    for ky in range(-1, 2):
+        sx, sy, svx = boundary_image(bp, lx, ly, offset0, ky)
+        rx = nearest_image(pos0[i, 0] - pos0[j, 0] - sx, lx)
+        ry = pos0[i, 1] - pos0[j, 1] - sy
+        if rx * rx + ry * ry < best:
+            best = rx * rx + ry * ry
+            bx = rx
+            by = ry
+    return shape_gap(sp, sp, bx, by, ang0[i], ang0[j])
+
+
 @nb.njit(cache=True, inline="always")
 def body_at(i, t, h, pos, vel, ang, angv, tcol, dv, dw):
     """Position, velocity, angle and spin of body i at time t of the step [0, h], from
@@ -394,14 +413,10 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
     ct = np.empty(m)
     cidx = np.empty(m, np.int64)
     nc = 0
-    inherited = np.empty(m, np.int64)  # overlapping pairs with no contact in the step
-    inherited_gap = np.empty(m)        # and their gap after the free flight
-    ninh = 0
     for p in range(m):
         i = pi[p]
         j = pj[p]
-        g_free = shape_gap(sp, sp, prx[p], pry[p], ang[i], ang[j])
-        if g_free < -tol:
+        if shape_gap(sp, sp, prx[p], pry[p], ang[i], ang[j]) < -tol:
             vx = vel[i, 0] - vel[j, 0] - psv[p]
             vy = vel[i, 1] - vel[j, 1]
             wi = angv[i] if ROTATING else 0.0
@@ -414,9 +429,6 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
                 nc += 1
             else:
                 local[2] += 1
-                inherited[ninh] = p
-                inherited_gap[ninh] = g_free
-                ninh += 1
     # 3. first collision of each body, in time order
     order = np.argsort(ct[:nc], kind="mergesort")
     inv_m = 1.0 / sp[1]
@@ -492,9 +504,10 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
                           log_t, log_i, log_j, log_p, log_r, log_c, log_e)
             local[4] += 1
     # 4. overlaps left: all of them (local[6]), and those a shorter step can remove
-    # (local[5]): not an inherited pair (overlapping through the whole step without a
-    # contact: it already overlapped at the step start, as an accepted step can leave
-    # it) unless collisions in the step pushed it deeper
+    # (local[5]): the pairs that end the step deeper (by more than tol) than they
+    # started it. A pair that already overlapped at the step start (an accepted step
+    # left it so, or a resting contact sits at the tolerance) and is no deeper now is
+    # inherited: halving cannot remove it.
     deepest = 0.0
     if nc > 0 or local[2] > 0:
         ov_i, ov_j, ov_g = overlapping(sp, bp, pos, ang, geo, offset, head, nxt, tol)
@@ -502,13 +515,8 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
         for q in range(len(ov_i)):
             if -ov_g[q] > deepest:
                 deepest = -ov_g[q]
-            fixable = True
-            for k in range(ninh):
-                p = inherited[k]
-                if pi[p] == ov_i[q] and pj[p] == ov_j[q]:
-                    fixable = ov_g[q] < inherited_gap[k] - tol
-                    break
-            if fixable:
+            g0 = start_gap(ov_i[q], ov_j[q], sp, bp, pos0, ang0, geo, fs[F_OFFSET])
+            if ov_g[q] < g0 - tol:
                 local[5] += 1
     return deepest, elost_total
 
