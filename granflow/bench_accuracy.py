@@ -287,9 +287,10 @@ def _md_tables(records, command):
     out += ["", "### Retrospective against the reference", "",
             "Errors: S and s_xy/p absolute; T, p, nu relative to the reference.", "",
             "| scene | step | dt/tau | dt | CPU s / strain | speed vs ED | "
-            "attempts / step | dropped / collision | steps left overlapping | error S "
+            "attempts / step | CPU us / attempt | dropped / collision | steps left "
+            "overlapping | error S "
             "| error T | error p | error nu | error s_xy/p |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in (r for r in records if r["section"] == "sweep"):
         c, e = r["counters"], r["errors"]
         out.append(
@@ -297,6 +298,7 @@ def _md_tables(records, command):
             f"{r['dt_over_tau']:g} | {r['dt']:.3g} | {1 / r['speed']:.3g}"
             f"{' (budget: strain ' + format(r['strain'], 'g') + ')' if r['over_budget'] else ''} | "
             f"{r['speed_ratio_to_event_driven']:.3g} | {c['attempts'] / c['steps']:.2f} | "
+            f"{1e6 * r['cpu_s'] / c['attempts']:.0f} | "
             f"{c['dropped'] / max(r['collisions'], 1):.2g} | "
             f"{c['overlap_steps'] / c['steps']:.2g} | "
             + " | ".join(_err_cell(k, *e[k]) for k in RESULTS) + " |")

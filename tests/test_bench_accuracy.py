@@ -8,6 +8,7 @@ import pytest
 
 from granflow import bench_accuracy as acc
 from granflow.cli import main
+from granflow.errors import GranflowError
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +66,7 @@ def test_write_keeps_the_text_around_the_generated_part(records, tmp_path):
     assert again.rstrip().endswith("conclusions after")
     assert "Made by `again`" in again and "Made by `granflow" not in again
     md.write_text("only " + acc.MD_BEGIN)
-    with pytest.raises(Exception, match="only one of the generated-part markers"):
+    with pytest.raises(GranflowError, match="only one of the generated-part markers"):
         acc.write(records, prefix, "broken")
 
 
