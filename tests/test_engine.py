@@ -194,3 +194,52 @@ def test_checkpoint_from_another_scene_is_refused():
                      gf.LeesEdwards(1.0))
     with pytest.raises(gf.ParameterError, match="another scene"):
         gf.Simulation.from_checkpoint(other, sim.checkpoint())
+
+
+def test_cells_hold_a_near_close_packed_crystal():
+    """A cell's member table has room for every body that fits in it without overlap
+    (area bound); a hexagonal crystal of disks at 98 % of close packing (area fraction
+    0.87) is the densest state a cell can meet: it runs, stays overlap-free and
+    conserves energy."""
+    from granflow.integrators.event_driven import cell_capacity
+    rows, cols, a = 16, 16, 1.0 / 0.99  # neighbour distance a: gaps of 1 %
+    pos = np.array([[(c + 0.5 * (r % 2)) * a, r * a * np.sqrt(3) / 2]
+                    for r in range(rows) for c in range(cols)]) + 0.1
+    box = np.array([cols * a, rows * a * np.sqrt(3) / 2])
+    rng = np.random.default_rng(5)
+    state = gf.State(pos, rng.normal(size=pos.shape), np.zeros(len(pos)),
+                     np.zeros(len(pos)), box)
+    scene = _scene(gf.Disk())
+    sim = gf.Simulation(scene, state)
+    counts = np.bincount(sim.engine.cell, minlength=len(sim.engine.ccnt))
+    assert counts.max() <= cell_capacity(scene.shape, sim.engine.geo)
+    e0 = _energy(scene, sim.state)
+    sim.advance(2.0, record=False)
+    assert sim.counters["collisions"] > 5000
+    assert find_overlaps(scene, sim.state) == []
+    assert abs(_energy(scene, sim.state) - e0) <= 1e-12 * e0
+
+
+def test_find_overlaps_of_bodies_piled_on_one_point():
+    """Cell tables grow to whatever the positions need: 30 dumbbells on one point
+    overlap pairwise (435 pairs), and the engine refuses them naming pairs."""
+    scene = _scene(gf.FusedDisks.dumbbell(1.0))
+    n = 30
+    state = gf.State(np.full((n, 2), 5.0), np.zeros((n, 2)), np.linspace(0, 3, n),
+                     np.zeros(n), np.array([20.0, 20.0]))
+    pairs = find_overlaps(scene, state)
+    assert pairs == [(i, j) for i in range(n) for j in range(i + 1, n)]
+    with pytest.raises(gf.OverlapError, match=r"435 overlapping pairs.*\(0, 1\)"):
+        gf.Simulation(scene, state)
+
+
+def test_the_event_loop_is_compiled_without_reference_counting():
+    """numba's reference counting costs two atomic operations per array argument per
+    call (docs/performance.md): every function of the loop is compiled without it."""
+    import numba
+    from granflow.integrators.event_driven import loop_for
+    loop = loop_for(_scene(gf.FusedDisks.dumbbell(1.0), 0.8, gf.LeesEdwards(1.0)), False)
+    own = [f for f in vars(loop).values() if isinstance(f, numba.core.registry.CPUDispatcher)
+           and f.py_func.__module__ == loop.__name__]
+    assert {"run", "predict_collisions", "collide", "cross"} <= {f.__name__ for f in own}
+    assert all(f.targetoptions.get("_nrt") is False for f in own)

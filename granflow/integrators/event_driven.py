@@ -21,8 +21,8 @@ from ..codegen import specialised
 
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
 MIN_CELLS = 3  # cells across the box in each direction, at least
-CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "head",
-                      "nxt", "prv", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
+CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",
+                      "ccnt", "slot", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
                       "cr_kind", "tree", "tkey", "lastc", "burst", "fs", "ic")
 
 
@@ -84,12 +84,42 @@ def cell_geometry(shape, boundary, box):
     return np.array([lx, ly, nx, ny, lx / nx, ly / ny, boundary.shear_rate, rng])
 
 
-def overlapping_pairs(loop, sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol=None):
+def cell_capacity(shape, geo):
+    """Most bodies whose centres of mass can lie in one cell without overlapping.
+
+    Such a body lies inside the cell grown by its bounding radius R, a w x h rectangle
+    with sides grown by 2 R and corners rounded (area (w + 2R)(h + 2R) - (4 - pi) R^2),
+    so at most that area over the body's area of them fit; one more allows for the
+    rounding-level overlaps an exact integrator leaves.
+    """
+    w, h, r = geo[4], geo[5], shape.bounding_radius
+    grown = (w + 2.0 * r) * (h + 2.0 * r) - (4.0 - math.pi) * r * r
+    return int(grown / shape.area) + 1
+
+
+def cell_table(loop, pos, geo, band_x0, capacity):
+    """Cell lists of bodies at ``pos``: (cell, cmem, ccnt, slot) with ``cmem`` of at
+    least ``capacity`` columns, more if the positions need them (overlapping bodies)."""
+    n = len(pos)
+    ncells = int(geo[2]) * int(geo[3])
+    cell = np.zeros(n, np.int64)
+    ccnt = np.zeros(ncells, np.int64)
+    slot = np.zeros(n, np.int64)
+    while True:
+        cmem = np.full((ncells, max(1, min(capacity, n))), -1, np.int64)
+        most = loop.assign_cells(pos, cell, cmem, ccnt, slot, geo, band_x0)
+        if most <= cmem.shape[1]:
+            return cell, cmem, ccnt, slot
+        capacity = most
+
+
+def overlapping_pairs(loop, sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs,
+                      tol=None):
     """Sorted list of (i, j), i < j, overlapping by more than tol through any image."""
     tol = OVERLAP_TOL * geo[7] if tol is None else tol
     out = np.zeros((1024, 2), np.int64)
     while True:
-        count = loop.overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0,
+        count = loop.overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0,
                                        fs, tol, out)
         if count <= len(out):
             break
@@ -150,10 +180,6 @@ class EventDrivenEngine(CheckpointArrays):
         self.angv = np.ascontiguousarray(state.angular_velocities)
         self.tloc = np.zeros(n)
         self.cnt = np.zeros(n, np.int64)
-        self.cell = np.zeros(n, np.int64)
-        self.head = np.full(nx * ny, -1, np.int64)
-        self.nxt = np.full(n, -1, np.int64)
-        self.prv = np.full(n, -1, np.int64)
         self.band_x0 = np.zeros(ny)
         self.ev_t = np.full(n, np.inf)
         self.ev_j = np.zeros(n, np.int64)
@@ -182,11 +208,12 @@ class EventDrivenEngine(CheckpointArrays):
         self.ic = np.zeros(10, np.int64)
         self.ic[L.I_COLLAPSE_N] = integrator.collapse_count
         self.loops = {}
+        self.cand = np.empty((L.N_CAND, L.CAND_COLS))  # scratch of predict_collisions
         loop = self._loop(record=False)
-        loop.assign_cells(self.pos, self.cell, self.head, self.nxt, self.prv, self.geo,
-                          self.band_x0)
+        self.cell, self.cmem, self.ccnt, self.slot = cell_table(
+            loop, self.pos, self.geo, self.band_x0, cell_capacity(shape, self.geo))
         pairs = overlapping_pairs(loop, self.sp, self.bp, self.pos, self.ang, self.cell,
-                                  self.head, self.nxt, self.geo, self.band_x0, self.fs)
+                                  self.cmem, self.ccnt, self.geo, self.band_x0, self.fs)
         if pairs:
             shown = ", ".join(f"({i}, {j})" for i, j in pairs[:10])
             more = f" and {len(pairs) - 10} more" if len(pairs) > 10 else ""
@@ -195,9 +222,10 @@ class EventDrivenEngine(CheckpointArrays):
                 f"{shown}{more}. Move them apart (granflow.initial_state makes "
                 "overlap-free states) or check the box size and shape.")
         loop.predict_all(0.0, self.sp, self.bp, self.pos, self.vel, self.ang, self.angv,
-                         self.tloc, self.cnt, self.cell, self.head, self.nxt, self.geo,
+                         self.tloc, self.cnt, self.cell, self.cmem, self.ccnt, self.geo,
                          self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
-                         self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m)
+                         self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
+                         self.cand)
         self.energy_lost = 0.0
 
     def _loop(self, record):
@@ -209,7 +237,7 @@ class EventDrivenEngine(CheckpointArrays):
         """Sorted (i, j) pairs overlapping now by more than tol (default OVERLAP_TOL x
         range). Bodies are synchronised between calls of ``advance``."""
         return overlapping_pairs(self._loop(False), self.sp, self.bp, self.pos, self.ang,
-                                 self.cell, self.head, self.nxt, self.geo, self.band_x0,
+                                 self.cell, self.cmem, self.ccnt, self.geo, self.band_x0,
                                  self.fs, tol)
 
     @property
@@ -238,10 +266,10 @@ class EventDrivenEngine(CheckpointArrays):
             self.ic[L.I_LOG] = 0
             status = loop.run(remaining, self.sp, self.rp, self.bp, self.pos, self.vel,
                               self.ang, self.angv, self.tloc, self.cnt, self.cell,
-                              self.head, self.nxt, self.prv, self.geo, self.band_x0,
+                              self.cmem, self.ccnt, self.slot, self.geo, self.band_x0,
                               self.fs, self.ic, self.ev_t, self.ev_j, self.ev_cnt,
                               self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
-                              self.lastc, self.burst, *buf)
+                              self.lastc, self.burst, self.cand, *buf)
             if record:
                 k = int(self.ic[L.I_LOG])
                 piece = CollisionLog(*(a[:k].copy() for a in buf))
@@ -286,6 +314,7 @@ class EventDrivenEngine(CheckpointArrays):
                                  "geometry does not match this scene's shape and box)")
         engine.m = len(engine.tree) // 2
         engine.loops = {}
+        engine.cand = np.empty((L.N_CAND, L.CAND_COLS))
         return engine
 
     def state(self):

@@ -25,7 +25,11 @@ re-based, so they stay small):
   so cell crossings are driven by the peculiar velocity only. Adjacent bands slide by
   shear_rate h per unit time; neighbour cells in the band above and below are taken for
   the whole drift until the next re-base (period w / (shear_rate h), drift <= one cell),
-  at which every body is re-predicted.
+  at which every body is re-predicted. A cell's members are one row of the table
+  ``cmem`` (cells x capacity; ``ccnt`` members in each, ``slot`` the column of a body):
+  a scan reads consecutive indices instead of chasing a linked list. The capacity is
+  the number of bodies that fit in a cell without overlap (``cell_capacity``), so a
+  row never overflows.
 * Stable rule for rounding-level overlaps is in the shape kernels; a predicted contact
   that is found not approaching (g . n >= 0) exchanges no impulse.
 * Inelastic collapse: a body with more than ``collapse_count`` consecutive collisions
@@ -34,10 +38,10 @@ re-based, so they stay small):
 Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 """
 
+import functools
 import math
 
 import numba as nb
-import numpy as np
 
 from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
 from granflow.integrators.periodic_index import (image_multiple, nearest_image,
@@ -55,6 +59,13 @@ ROTATING = False
 DISSIPATIVE = False
 RECORD = True
 # --- SPECIALISATION END ---
+
+# Every function of the loop is compiled without numba's reference counting: with it,
+# each call of a function that is not inlined increments and decrements the count of
+# every array argument atomically (predict_collisions takes about 20 arrays: that was
+# about 40 % of the cost of a collision of disks). The loop therefore allocates nothing;
+# its scratch array ``cand`` comes from the engine.
+jit = functools.partial(nb.njit, cache=True, _nrt=False)
 
 INF = math.inf
 CELL_MARGIN = 1e-9  # extra reach (in cells) of the windows searched in sliding bands
@@ -86,14 +97,14 @@ I_COLLAPSE_J = 8   # its last partner
 I_EVENTS = 9       # events processed (all kinds)
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def _key(ev_t, cr_t, i):
     a = ev_t[i]
     b = cr_t[i]
     return a if a < b else b
 
 
-@nb.njit(cache=True)
+@jit
 def tree_update(tree, tkey, ev_t, cr_t, m, i):
     """Re-establish the tournament tree above leaf i (O(log N), stops early when a node
     is unchanged). Node k holds the winner tree[k] and its key tkey[k]."""
@@ -110,7 +121,7 @@ def tree_update(tree, tkey, ev_t, cr_t, m, i):
         k >>= 1
 
 
-@nb.njit(cache=True)
+@jit
 def tree_build(tree, tkey, ev_t, cr_t, m, n):
     """Build the tournament tree over n bodies (leaves m .. m + n - 1)."""
     for i in range(m):
@@ -123,7 +134,7 @@ def tree_build(tree, tkey, ev_t, cr_t, m, n):
         tkey[k] = tkey[win]
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def band_frame(geo, band_x0, b, t):
     """Lab-frame x of the left edge of cell 0 of band b at time t (not wrapped)."""
     if SHEARED:
@@ -131,7 +142,7 @@ def band_frame(geo, band_x0, b, t):
     return 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def band_shift(geo, band_x0, fs, b, bb, ky, t):
     """Lab x of band b's frame minus that of image row ky of band bb, in cells, at t."""
     offset = fs[F_OFFSET] + geo[6] * geo[1] * t
@@ -139,7 +150,7 @@ def band_shift(geo, band_x0, fs, b, bb, ky, t):
             - ky * offset) / geo[4]
 
 
-@nb.njit(cache=True)
+@jit
 def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
     """First and last cell (unwrapped indices) of band bb, image row ky, that can come
     within reach of cell a of band b at some time in [t, t_end].
@@ -157,7 +168,7 @@ def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
             int(math.ceil(a + 2 + fmax + CELL_MARGIN)) - 1)
 
 
-@nb.njit(cache=True)
+@jit
 def sync_body(i, t, pos, vel, ang, angv, tloc, geo):
     """Move body i along its free flight to time t and wrap x into [0, lx)."""
     dt = t - tloc[i]
@@ -174,30 +185,32 @@ def sync_body(i, t, pos, vel, ang, angv, tloc, geo):
     tloc[i] = t
 
 
-@nb.njit(cache=True)
-def cell_insert(i, c, head, nxt, prv, cell):
+@jit
+def cell_insert(i, c, cmem, ccnt, slot, cell):
+    """Append body i to cell c's row of the member table ``cmem`` (cells x capacity)."""
+    k = ccnt[c]
+    if k >= cmem.shape[1]:
+        raise RuntimeError("granflow: a cell holds more bodies than fit in it without "
+                           "overlap (cell capacity exceeded); this is a bug, please report")
+    cmem[c, k] = i
+    ccnt[c] = k + 1
+    slot[i] = k
     cell[i] = c
-    h = head[c]
-    nxt[i] = h
-    prv[i] = -1
-    if h >= 0:
-        prv[h] = i
-    head[c] = i
 
 
-@nb.njit(cache=True)
-def cell_remove(i, head, nxt, prv, cell):
-    p = prv[i]
-    q = nxt[i]
-    if p >= 0:
-        nxt[p] = q
-    else:
-        head[cell[i]] = q
-    if q >= 0:
-        prv[q] = p
+@jit
+def cell_remove(i, cmem, ccnt, slot, cell):
+    """Remove body i from its cell: the cell's last member takes its slot."""
+    c = cell[i]
+    last = ccnt[c] - 1
+    moved = cmem[c, last]
+    k = slot[i]
+    cmem[c, k] = moved
+    slot[moved] = k
+    ccnt[c] = last
 
 
-@nb.njit(cache=True)
+@jit
 def x_cell_of(x, b, t, geo, band_x0):
     """Index of the cell of band b containing lab x at time t."""
     lx = geo[0]
@@ -212,7 +225,7 @@ def x_cell_of(x, b, t, geo, band_x0):
     return a
 
 
-@nb.njit(cache=True)
+@jit
 def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
     """Next time body i leaves its cell, and through which side (0 x+, 1 x-, 2 y+, 3 y-)."""
     lx = geo[0]
@@ -258,7 +271,7 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
     cr_kind[i] = kind
 
 
-@nb.njit(cache=True, inline="always")
+@jit(inline="always")
 def keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj, wj, j, ky, cnt, best, ev_j, ev_cnt,
                  ev_ky):
     """Search the pair (i, j) up to the candidate time ``best``; if it touches earlier,
@@ -272,8 +285,8 @@ def keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj, wj, j, ky, cnt, best, e
     return best
 
 
-@nb.njit(cache=True)
-def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
+@jit
+def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
                        geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns, cand):
     """Scan the neighbour cells of body i and keep its earliest collision candidate.
 
@@ -332,8 +345,9 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
             # their x separation lies within one cell width of the cells' centre distance
             expect = (band_frame(geo, band_x0, b, t) + (a + 0.5) * w) - (
                 band_frame(geo, band_x0, bb, t) + (cc + 0.5) * w + sx)
-            j = head[bb * nx + ca]
-            while j >= 0:
+            cj = bb * nx + ca
+            for member in range(ccnt[cj]):
+                j = cmem[cj, member]
                 if j != i or ky != 0 or cc != a:
                     dtj = t - tloc[j]
                     rx = xi - (pos[j, 0] + vel[j, 0] * dtj + sx)
@@ -376,7 +390,6 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                     else:
                         best = keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, 0.0, 0.0, j,
                                             ky, cnt, best, ev_j, ev_cnt, ev_ky)
-                j = nxt[j]
     if ROTATING:
         while n_cand > 0:
             k = 0
@@ -390,11 +403,12 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
                                 row[6], int(row[7]), int(row[8]), cnt, best, ev_j, ev_cnt,
                                 ev_ky)
             n_cand -= 1
-            cand[k, :] = cand[n_cand, :]
+            for col in range(CAND_COLS):
+                cand[k, col] = cand[n_cand, col]
     ev_t[i] = best
 
 
-@nb.njit(cache=True)
+@jit
 def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j, ev_ky,
             lastc, burst, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
     """Execute the predicted collision of body i with its candidate partner at time t.
@@ -473,8 +487,8 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
     return collapsed
 
 
-@nb.njit(cache=True)
-def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo, band_x0, fs,
+@jit
+def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo, band_x0, fs,
           ev_t, cr_kind):
     """Move body i into the neighbouring cell through the side it is crossing.
 
@@ -491,7 +505,7 @@ def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo, band_
     b = c // nx
     a = c - b * nx
     kind = cr_kind[i]
-    cell_remove(i, head, nxt, prv, cell)
+    cell_remove(i, cmem, ccnt, slot, cell)
     if kind == 0:
         a = a + 1 if a + 1 < nx else 0
     elif kind == 1:
@@ -519,44 +533,57 @@ def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo, band_
             ev_t[i] = INF
         if SHEARED:
             a = x_cell_of(pos[i, 0], b, t, geo, band_x0)
-    cell_insert(i, b * nx + a, head, nxt, prv, cell)
+    cell_insert(i, b * nx + a, cmem, ccnt, slot, cell)
 
 
-@nb.njit(cache=True)
-def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0,
-                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m):
-    """Full prediction for every body, then rebuild the tree."""
+@jit
+def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
+                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, cand):
+    """Full prediction for every body, then rebuild the tree (``cand``: scratch rows
+    for ``predict_collisions``, N_CAND x CAND_COLS)."""
     n = len(tloc)
-    cand = np.empty((N_CAND, CAND_COLS))
     for i in range(n):
         ev_t[i] = INF
     for i in range(n):
         predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
-        predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt,
+        predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
                            geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL, cand)
     tree_build(tree, tkey, ev_t, cr_t, m, n)
 
 
-@nb.njit(cache=True)
-def assign_cells(pos, cell, head, nxt, prv, geo, band_x0):
-    """Put every body (positions at t = 0, y in [0, ly)) into its cell."""
+@jit
+def assign_cells(pos, cell, cmem, ccnt, slot, geo, band_x0):
+    """Put every body (positions at t = 0, y in [0, ly)) into its cell.
+
+    Returns the largest number of bodies in one cell; if that exceeds the capacity
+    (columns of ``cmem``) nothing is inserted and the caller must enlarge ``cmem``.
+    """
     nx = int(geo[2])
     ny = int(geo[3])
     h = geo[5]
-    for c in range(len(head)):
-        head[c] = -1
+    for c in range(len(ccnt)):
+        ccnt[c] = 0
     for i in range(len(cell)):
         b = int(pos[i, 1] / h)
         if b >= ny:
             b = ny - 1
         if b < 0:
             b = 0
-        a = x_cell_of(pos[i, 0], b, 0.0, geo, band_x0)
-        cell_insert(i, b * nx + a, head, nxt, prv, cell)
+        cell[i] = b * nx + x_cell_of(pos[i, 0], b, 0.0, geo, band_x0)
+        ccnt[cell[i]] += 1
+    most = 0
+    for c in range(len(ccnt)):
+        most = max(most, ccnt[c])
+        ccnt[c] = 0
+    if most > cmem.shape[1]:
+        return most
+    for i in range(len(cell)):
+        cell_insert(i, cell[i], cmem, ccnt, slot, cell)
+    return most
 
 
-@nb.njit(cache=True)
-def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, out):
+@jit
+def overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs, tol, out):
     """Pairs (i < j, any image) whose signed gap is below -tol, at t = 0.
 
     Writes up to len(out) pairs into out and returns how many there are in all.
@@ -580,8 +607,9 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
                 ncell = nx
             sx, sy, svx = boundary_image(bp, lx, ly, fs[F_OFFSET], ky)
             for cc in range(c_lo, c_lo + ncell):
-                j = head[bb * nx + wrap_index(cc, nx)]
-                while j >= 0:
+                ca = bb * nx + wrap_index(cc, nx)
+                for member in range(ccnt[ca]):
+                    j = cmem[ca, member]
                     if j > i:
                         rx = pos[i, 0] - pos[j, 0] - sx
                         rx -= lx * math.floor(rx / lx + 0.5)
@@ -591,13 +619,12 @@ def overlapping_pairs(sp, bp, pos, ang, cell, head, nxt, geo, band_x0, fs, tol, 
                                 out[count, 0] = i
                                 out[count, 1] = j
                             count += 1
-                    j = nxt[j]
     return count
 
 
-@nb.njit(cache=True)
-def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0, fs,
-           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc):
+@jit
+def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0, fs,
+           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand):
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
     The band frames and the shear offset advance to t0. If the re-base period ends at
@@ -626,18 +653,18 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, ban
     if fs[F_REBASE] <= 0.0:
         fs[F_REBASE] = fs[F_PERIOD]
         if SHEARED:
-            predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-                        band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m)
+            predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
+                        band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m,
+                        cand)
 
 
-@nb.njit(cache=True)
-def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo,
+@jit
+def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
         band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, burst,
-        log_t, log_i, log_j, log_p, log_r, log_c, log_e):
+        cand, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
     """Process events until t_stop (then every body is synchronised and time re-based to
     t_stop), until the collision log is full, or until collapse. Returns the status."""
     log_cap = len(log_t)
-    cand = np.empty((N_CAND, CAND_COLS))
     while True:
         if RECORD and ic[I_LOG] >= log_cap:
             return 1
@@ -645,8 +672,9 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         te = tkey[1]
         t_rb = fs[F_REBASE]
         if t_rb < te and t_rb < t_stop:
-            rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo,
-                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc)
+            rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
+                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc,
+                   cand)
             t_stop -= t_rb
             ic[I_REBASE] += 1
             continue
@@ -657,12 +685,12 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         if cr_t[i] <= ev_t[i]:
             ic[I_CROSS] += 1
             kind = cr_kind[i]
-            cross(i, te, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv, geo,
+            cross(i, te, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
                   band_x0, fs, ev_t, cr_kind)
             columns = SCAN_RIGHT if kind == 0 else (SCAN_LEFT if kind == 1 else SCAN_ALL)
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
-            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
+            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
+                               ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
                                cand)
             tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
@@ -670,8 +698,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
         if cnt[j] != ev_cnt[i]:
             ic[I_STALE] += 1
             ev_t[i] = INF
-            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
+            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
+                               ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand)
             tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
@@ -682,13 +710,13 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, prv
             ev_t[b] = INF
             predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         for b in (i, j):
-            predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head,
-                               nxt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
+            predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
+                               ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand)
             tree_update(tree, tkey, ev_t, cr_t, m, b)
         if collapsed:
             return 2
-    rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, head, nxt, geo, band_x0,
-           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc)
+    rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
+           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand)
     fs[F_T] = 0.0
     return 0

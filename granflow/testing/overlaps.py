@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from ..integrators.event_driven import (cell_geometry, loop_for, overlapping_pairs,
-                                        prepared_state)
+from ..integrators.event_driven import (cell_geometry, cell_table, loop_for,
+                                        overlapping_pairs, prepared_state)
 
 
 def find_overlaps(scene, state, tol=None):
@@ -15,16 +15,11 @@ def find_overlaps(scene, state, tol=None):
     state = prepared_state(scene, state)
     boundary = scene.boundary
     geo = cell_geometry(scene.shape, boundary, state.box)
-    n, nx, ny = state.n, int(geo[2]), int(geo[3])
-    cell = np.zeros(n, np.int64)
-    head = np.full(nx * ny, -1, np.int64)
-    nxt = np.full(n, -1, np.int64)
-    prv = np.full(n, -1, np.int64)
-    band_x0 = np.zeros(ny)
+    band_x0 = np.zeros(int(geo[3]))
     fs = np.zeros(8)
     fs[1] = state.shear_offset
     loop = loop_for(scene, record=False)
-    loop.assign_cells(state.positions, cell, head, nxt, prv, geo, band_x0)
+    cell, cmem, ccnt, _ = cell_table(loop, state.positions, geo, band_x0, capacity=1)
     return overlapping_pairs(loop, scene.shape.params(), boundary.params(),
-                             state.positions, state.angles, cell, head, nxt, geo, band_x0,
+                             state.positions, state.angles, cell, cmem, ccnt, geo, band_x0,
                              fs, tol)
