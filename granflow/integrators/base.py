@@ -17,7 +17,8 @@ import abc
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import OverlapError, ParameterError
+from ..state import State
 
 
 class Integrator(abc.ABC):
@@ -37,10 +38,42 @@ class Integrator(abc.ABC):
 
 
 class CheckpointArrays:
-    """Checkpointing for engines whose whole state is numpy arrays plus ``time`` and
-    ``energy_lost``: the class attribute ``CHECKPOINT_ARRAYS`` names the arrays."""
+    """Engines whose whole state is numpy arrays plus ``time`` and ``energy_lost``: the
+    class attribute ``CHECKPOINT_ARRAYS`` names the arrays. Bodies live in ``pos``,
+    ``vel``, ``ang``, ``angv``, the box in ``geo[:2]``, the shear offset in ``fs[1]``
+    (both loops keep it there); subclasses provide ``overlapping_pairs()``."""
 
     CHECKPOINT_ARRAYS = ()
+    F_OFFSET = 1  # index of the shear offset in ``fs``
+
+    def _take_bodies(self, integrator, scene, state):
+        """Keep the integrator, the scene and the bodies of a prepared ``state``
+        (``prepared_state``): its time and contiguous copies the loop works on."""
+        self.scene = scene
+        self.integrator = integrator
+        self.time = state.time
+        self.energy_lost = 0.0
+        self.pos = np.ascontiguousarray(state.positions)
+        self.vel = np.ascontiguousarray(state.velocities)
+        self.ang = np.ascontiguousarray(state.angles)
+        self.angv = np.ascontiguousarray(state.angular_velocities)
+
+    def _refuse_overlaps(self):
+        """Raise OverlapError naming the pairs if the bodies overlap now."""
+        pairs = self.overlapping_pairs()
+        if pairs:
+            shown = ", ".join(f"({i}, {j})" for i, j in pairs[:10])
+            more = f" and {len(pairs) - 10} more" if len(pairs) > 10 else ""
+            raise OverlapError(
+                f"the initial state has {len(pairs)} overlapping pairs of bodies: "
+                f"{shown}{more}. Move them apart (granflow.initial_state makes "
+                "overlap-free states) or check the box size and shape.")
+
+    def state(self):
+        """A State copy at the current time (every body synchronised)."""
+        return State(self.pos.copy(), self.vel.copy(), self.ang.copy(), self.angv.copy(),
+                     self.geo[:2].copy(), self.time,
+                     float(self.fs[self.F_OFFSET]) % self.geo[0])
 
     def checkpoint(self):
         """Everything the engine needs to continue exactly: dict name -> numpy array."""

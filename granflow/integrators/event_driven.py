@@ -13,8 +13,7 @@ import numpy as np
 
 from .._validate import positive
 from ..collision_log import CollisionLog
-from ..errors import InelasticCollapse, OverlapError, ParameterError
-from ..state import State
+from ..errors import InelasticCollapse, ParameterError
 from . import event_loop as L
 from .base import CheckpointArrays, Integrator
 from ..codegen import specialised
@@ -163,24 +162,17 @@ class EventDrivenEngine(CheckpointArrays):
 
     def __init__(self, integrator, scene, state):
         state = prepared_state(scene, state)
-        self.scene = scene
-        self.integrator = integrator
+        self._take_bodies(integrator, scene, state)
         shape, boundary = scene.shape, scene.boundary
         n = state.n
         self.geo = cell_geometry(shape, boundary, state.box)
         lx, ly, nx, ny, w, h, gamma, rng = self.geo
-        nx, ny = int(nx), int(ny)
-        self.time = state.time
         self.sp = shape.params()
         self.rp = scene.rule.params()
         self.bp = boundary.params()
-        self.pos = np.ascontiguousarray(state.positions)
-        self.vel = np.ascontiguousarray(state.velocities)
-        self.ang = np.ascontiguousarray(state.angles)
-        self.angv = np.ascontiguousarray(state.angular_velocities)
         self.tloc = np.zeros(n)
         self.cnt = np.zeros(n, np.int64)
-        self.band_x0 = np.zeros(ny)
+        self.band_x0 = np.zeros(int(ny))
         self.ev_t = np.full(n, np.inf)
         self.ev_j = np.zeros(n, np.int64)
         self.ev_cnt = np.zeros(n, np.int64)
@@ -212,21 +204,12 @@ class EventDrivenEngine(CheckpointArrays):
         loop = self._loop(record=False)
         self.cell, self.cmem, self.ccnt, self.slot = cell_table(
             loop, self.pos, self.geo, self.band_x0, cell_capacity(shape, self.geo))
-        pairs = overlapping_pairs(loop, self.sp, self.bp, self.pos, self.ang, self.cell,
-                                  self.cmem, self.ccnt, self.geo, self.band_x0, self.fs)
-        if pairs:
-            shown = ", ".join(f"({i}, {j})" for i, j in pairs[:10])
-            more = f" and {len(pairs) - 10} more" if len(pairs) > 10 else ""
-            raise OverlapError(
-                f"the initial state has {len(pairs)} overlapping pairs of bodies: "
-                f"{shown}{more}. Move them apart (granflow.initial_state makes "
-                "overlap-free states) or check the box size and shape.")
+        self._refuse_overlaps()
         loop.predict_all(0.0, self.sp, self.bp, self.pos, self.vel, self.ang, self.angv,
                          self.tloc, self.cnt, self.cell, self.cmem, self.ccnt, self.geo,
                          self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
                          self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
                          self.cand)
-        self.energy_lost = 0.0
 
     def _loop(self, record):
         if record not in self.loops:
@@ -316,9 +299,3 @@ class EventDrivenEngine(CheckpointArrays):
         engine.loops = {}
         engine.cand = np.empty((L.N_CAND, L.CAND_COLS))
         return engine
-
-    def state(self):
-        """A State copy at the current time (every body synchronised)."""
-        return State(self.pos.copy(), self.vel.copy(), self.ang.copy(), self.angv.copy(),
-                     self.geo[:2].copy(), self.time,
-                     float(self.fs[L.F_OFFSET]) % self.geo[0])

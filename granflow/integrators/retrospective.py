@@ -36,8 +36,7 @@ import numpy as np
 
 from .._validate import positive
 from ..collision_log import CollisionLog
-from ..errors import OverlapError, ParameterError
-from ..state import State
+from ..errors import ParameterError
 from ..codegen import specialised
 from . import retrospective_loop as R
 from .base import CheckpointArrays, Integrator
@@ -118,19 +117,13 @@ class RetrospectiveEngine(CheckpointArrays):
 
     def __init__(self, integrator, scene, state):
         state = prepared_state(scene, state)
-        self.scene = scene
-        self.integrator = integrator
+        self._take_bodies(integrator, scene, state)
         shape, boundary = scene.shape, scene.boundary
         n = state.n
         cell_geometry(shape, boundary, state.box)  # refuses boxes under 3 ranges
         rng = 2.0 * shape.bounding_radius
         lx, ly = (float(v) for v in state.box)
         self.geo = np.array([lx, ly, rng, boundary.shear_rate, OVERLAP_TOL * rng])
-        self.time = state.time
-        self.pos = np.ascontiguousarray(state.positions)
-        self.vel = np.ascontiguousarray(state.velocities)
-        self.ang = np.ascontiguousarray(state.angles)
-        self.angv = np.ascontiguousarray(state.angular_velocities)
         self.lastc = np.full(n, -np.inf)
         self.fs = np.zeros(8)
         self.fs[R.F_OFFSET] = state.shear_offset
@@ -141,15 +134,7 @@ class RetrospectiveEngine(CheckpointArrays):
         self.ic[R.I_ADAPTIVE] = int(integrator.adaptive)
         self.ic[R.I_GROW_AFTER] = integrator.grow_after
         self._setup(scene)
-        pairs = self.overlapping_pairs()
-        if pairs:
-            shown = ", ".join(f"({i}, {j})" for i, j in pairs[:10])
-            more = f" and {len(pairs) - 10} more" if len(pairs) > 10 else ""
-            raise OverlapError(
-                f"the initial state has {len(pairs)} overlapping pairs of bodies: "
-                f"{shown}{more}. Move them apart (granflow.initial_state makes "
-                "overlap-free states) or check the box size and shape.")
-        self.energy_lost = 0.0
+        self._refuse_overlaps()
 
     def _setup(self, scene):
         """Work arrays (not part of the checkpoint: rebuilt every step)."""
@@ -253,9 +238,3 @@ class RetrospectiveEngine(CheckpointArrays):
                                  "range or shear rate does not match this scene)")
         engine._setup(scene)
         return engine
-
-    def state(self):
-        """A State copy at the current time."""
-        return State(self.pos.copy(), self.vel.copy(), self.ang.copy(), self.angv.copy(),
-                     self.geo[:2].copy(), self.time,
-                     float(self.fs[R.F_OFFSET]) % self.geo[0])
