@@ -15,6 +15,7 @@ from .._validate import positive
 from ..collision_log import CollisionLog
 from ..errors import InelasticCollapse, ParameterError
 from . import event_loop as L
+from ..shapes.base import EARLIEST_CONTACT_WORK_COLS, no_earliest_contact
 from .base import CheckpointArrays, Integrator
 from ..codegen import specialised
 
@@ -29,11 +30,14 @@ def loop_for(scene, record):
     """The compiled event loop module for this scene's component types."""
     shape, rule, boundary = scene.shape, scene.rule, scene.boundary
     sk, rk, bk = shape.kernels(), rule.kernels(), boundary.kernels()
+    batched = getattr(sk, "earliest_contact", None)
     kernels = {"shape_time_to_contact": sk.time_to_contact, "shape_contact": sk.contact,
                "shape_gap": sk.gap, "rule_impulse": rk.impulse,
-               "boundary_image": bk.image}
+               "boundary_image": bk.image,
+               "shape_earliest_contact": batched or no_earliest_contact}
     flags = {"SHEARED": boundary.sheared, "ROTATING": type(shape).rotating,
-             "DISSIPATIVE": rule.dissipative, "RECORD": bool(record)}
+             "DISSIPATIVE": rule.dissipative, "RECORD": bool(record),
+             "BATCHED": batched is not None}
     return specialised("integrators/event_loop.py", kernels, flags)
 
 
@@ -200,7 +204,7 @@ class EventDrivenEngine(CheckpointArrays):
         self.ic = np.zeros(10, np.int64)
         self.ic[L.I_COLLAPSE_N] = integrator.collapse_count
         self.loops = {}
-        self.cand = np.empty((L.N_CAND, L.CAND_COLS))  # scratch of predict_collisions
+        self._scratch()
         loop = self._loop(record=False)
         self.cell, self.cmem, self.ccnt, self.slot = cell_table(
             loop, self.pos, self.geo, self.band_x0, cell_capacity(shape, self.geo))
@@ -209,7 +213,12 @@ class EventDrivenEngine(CheckpointArrays):
                          self.tloc, self.cnt, self.cell, self.cmem, self.ccnt, self.geo,
                          self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
                          self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
-                         self.cand)
+                         self.cand, self.work)
+
+    def _scratch(self):
+        """Scratch arrays of predict_collisions (candidate rows, batched search)."""
+        self.cand = np.empty((L.N_CAND, L.CAND_COLS))
+        self.work = np.empty((L.N_CAND, EARLIEST_CONTACT_WORK_COLS))
 
     def _loop(self, record):
         if record not in self.loops:
@@ -252,7 +261,7 @@ class EventDrivenEngine(CheckpointArrays):
                               self.cmem, self.ccnt, self.slot, self.geo, self.band_x0,
                               self.fs, self.ic, self.ev_t, self.ev_j, self.ev_cnt,
                               self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
-                              self.lastc, self.burst, self.cand, *buf)
+                              self.lastc, self.burst, self.cand, self.work, *buf)
             if record:
                 k = int(self.ic[L.I_LOG])
                 piece = CollisionLog(*(a[:k].copy() for a in buf))
@@ -297,5 +306,5 @@ class EventDrivenEngine(CheckpointArrays):
                                  "geometry does not match this scene's shape and box)")
         engine.m = len(engine.tree) // 2
         engine.loops = {}
-        engine.cand = np.empty((L.N_CAND, L.CAND_COLS))
+        engine._scratch()
         return engine

@@ -53,7 +53,9 @@ from granflow.shapes.disk import disk_contact as shape_contact
 from granflow.shapes.disk import disk_gap as shape_gap
 from granflow.rules.normal_restitution import normal_restitution_impulse as rule_impulse
 from granflow.boundaries.periodic import periodic_image as boundary_image
+from granflow.shapes.base import no_earliest_contact as shape_earliest_contact
 
+BATCHED = False
 SHEARED = False
 ROTATING = False
 DISSIPATIVE = False
@@ -296,7 +298,7 @@ def keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj, wj, j, ky, cnt, best, e
 
 @jit
 def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
-                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns, cand):
+                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns, cand, work):
     """Scan the neighbour cells of body i and keep its earliest collision candidate.
 
     Starts from the current candidate ev_t[i] (set it to inf for a full re-prediction).
@@ -315,6 +317,8 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
     come first, approaching and near ones before the others. They are then searched in
     order of t_in, each up to the earliest contact found so far, until t_in passes it
     (no later one can touch earlier; max(t_in, 0) is a lower bound of the contact time).
+    A shape with an ``earliest_contact`` kernel (BATCHED) searches all rows at once,
+    best first (``work``: its scratch, N_CAND x EARLIEST_CONTACT_WORK_COLS).
     Non-rotating shapes: the kernel is that bounding test itself.
     """
     lx = geo[0]
@@ -405,7 +409,15 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                     else:
                         best = keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, 0.0, 0.0, j,
                                             ky, cnt, best, ev_j, ev_cnt, ev_ky)
-    if ROTATING:
+    if ROTATING and BATCHED and n_cand > 0:
+        k, dt = shape_earliest_contact(sp, sp, thi, wi, cand, n_cand, best - t, work)
+        if k >= 0 and t + dt < best:
+            j = int(cand[k, 7])
+            ev_j[i] = j
+            ev_cnt[i] = cnt[j]
+            ev_ky[i] = int(cand[k, 8])
+            best = t + dt
+    elif ROTATING:
         while n_cand > 0:
             k = 0
             for q in range(1, n_cand):
@@ -554,16 +566,16 @@ def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo, ban
 
 @jit
 def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
-                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, cand):
-    """Full prediction for every body, then rebuild the tree (``cand``: scratch rows
-    for ``predict_collisions``, N_CAND x CAND_COLS)."""
+                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, cand, work):
+    """Full prediction for every body, then rebuild the tree (``cand``, ``work``: scratch
+    of ``predict_collisions``)."""
     n = len(tloc)
     for i in range(n):
         ev_t[i] = INF
     for i in range(n):
         predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
-                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL, cand)
+                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL, cand, work)
     tree_build(tree, tkey, ev_t, cr_t, m, n)
 
 
@@ -640,7 +652,7 @@ def overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs, tol,
 
 @jit
 def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0, fs,
-           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand):
+           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand, work):
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
     The band frames and the shear offset advance to t0. If the re-base period ends at
@@ -671,13 +683,13 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
         if SHEARED:
             predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
                         band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m,
-                        cand)
+                        cand, work)
 
 
 @jit
 def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
         band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, burst,
-        cand, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
+        cand, work, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
     """Process events until t_stop (then every body is synchronised and time re-based to
     t_stop), until the collision log is full, or until collapse. Returns the status."""
     log_cap = len(log_t)
@@ -690,7 +702,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         if t_rb < te and t_rb < t_stop:
             rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc,
-                   cand)
+                   cand, work)
             t_stop -= t_rb
             ic[I_REBASE] += 1
             continue
@@ -707,7 +719,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
-                               cand)
+                               cand, work)
             tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
         j = ev_j[i]
@@ -716,7 +728,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             ev_t[i] = INF
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
-                               cand)
+                               cand, work)
             tree_update(tree, tkey, ev_t, cr_t, m, i)
             continue
         collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
@@ -728,11 +740,11 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         for b in (i, j):
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
-                               cand)
+                               cand, work)
             tree_update(tree, tkey, ev_t, cr_t, m, b)
         if collapsed:
             return 2
     rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
-           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand)
+           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand, work)
     fs[F_T] = 0.0
     return 0

@@ -28,9 +28,21 @@ class attribute ``rotating = False`` and the engine compiles no rotation.
 """
 
 import abc
+import math
 from typing import Callable, NamedTuple
 
+import numba as nb
 import numpy as np
+
+# columns of the scratch array ``work`` the engine hands to ``earliest_contact``
+EARLIEST_CONTACT_WORK_COLS = 16
+
+
+@nb.njit
+def no_earliest_contact(pa, pb, tha, wa, cand, n_cand, t_max, work):
+    """Stands in for ``earliest_contact`` in loops of shapes without one (never called:
+    the loop searches their candidates one ``time_to_contact`` at a time)."""
+    return -1, math.inf
 
 
 class ShapeKernels(NamedTuple):
