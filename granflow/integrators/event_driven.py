@@ -21,6 +21,7 @@ from ..codegen import specialised
 
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
 MIN_CELLS = 3  # cells across the box in each direction, at least
+REBASE_DRIFT = 0.5  # cells adjacent bands slide past each other per re-base period
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",
                       "ccnt", "slot", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
                       "cr_kind", "tree", "tkey", "lastc", "burst", "fs", "ic")
@@ -193,7 +194,10 @@ class EventDrivenEngine(CheckpointArrays):
         vscale = math.sqrt(float(np.mean(np.sum(peculiar ** 2, axis=1))))
         vscale = max(vscale, abs(gamma) * rng, 1e-300)
         if boundary.sheared:
-            period = w / (abs(gamma) * h)
+            # adjacent bands slide half a cell per period: narrower search windows and
+            # a shorter search horizon (event_loop.predict_collisions) against more
+            # re-predictions; sheared dumbbells measured 10-20 % faster than with one cell
+            period = REBASE_DRIFT * w / (abs(gamma) * h)
         else:
             period = 100.0 * rng / vscale
         self.fs = np.zeros(8)

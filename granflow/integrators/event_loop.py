@@ -24,8 +24,8 @@ re-based, so they stay small):
   moves with the mean flow at its centre height, u_b = shear_rate ((b + 1/2) h - ly/2),
   so cell crossings are driven by the peculiar velocity only. Adjacent bands slide by
   shear_rate h per unit time; neighbour cells in the band above and below are taken for
-  the whole drift until the next re-base (period w / (shear_rate h), drift <= one cell),
-  at which every body is re-predicted. A cell's members are one row of the table
+  the whole drift until the next re-base (period REBASE_DRIFT w / (shear_rate h), a
+  drift of half a cell), at which every body is re-predicted. A cell's members are one row of the table
   ``cmem`` (cells x capacity; ``ccnt`` members in each, ``slot`` the column of a body):
   a scan reads consecutive indices instead of chasing a linked list. The capacity is
   the number of bodies that fit in a cell without overlap (``cell_capacity``), so a
