@@ -22,6 +22,18 @@ positive; a body-frame point o sits at position + R(angle) o.
 ``gap(pa, pb, rx, ry, tha, thb) -> float``
     Signed surface separation (length): > 0 apart, 0 touching, < 0 overlapping. Used
     by overlap checks; its magnitude is exact for disks and disk unions.
+``earliest_contact(pa, pb, tha, wa, cand, n_cand, t_max, work) -> (k, t)`` (optional)
+    ``time_to_contact`` of body a against many candidates b at once: rows 0 ..
+    n_cand - 1 of the float64 array ``cand`` hold [t_low, rx, ry, vx, vy, thb, wb, ...]
+    (t_low a lower bound of that row's contact time, or <= 0 if none is known; columns
+    from 7 on are the caller's, and ``cand`` is only read); body a's angle tha and
+    angular velocity wa are shared, ``pb`` is every b's parameter array. ``work``:
+    float64 scratch, one row per row of ``cand`` and ``BATCH_WORK_COLS`` (a constant
+    of the kernel's module) columns. Returns the row k that touches first in
+    [0, t_max] (t_max >= 0) and its time t, where t equals ``time_to_contact`` of row k
+    bit for bit and no row's ``time_to_contact`` is smaller (a t_low too large by some
+    delta can make t up to delta late); (-1, inf) if none touches. ``None`` (the
+    default): the engine calls ``time_to_contact`` per candidate.
 
 A shape whose bodies never change how they touch when they spin (a disk) sets the
 class attribute ``rotating = False`` and the engine compiles no rotation.
@@ -34,11 +46,13 @@ import numpy as np
 
 
 class ShapeKernels(NamedTuple):
-    """The compiled functions of a shape (see the module docstring for signatures)."""
+    """The compiled functions of a shape (see the module docstring for signatures);
+    ``earliest_contact`` is optional."""
 
     time_to_contact: Callable
     contact: Callable
     gap: Callable
+    earliest_contact: Callable = None
 
 
 class Shape(abc.ABC):

@@ -5,7 +5,9 @@ Parameter array (``params()``), shared with ``Disk``:
 (body-frame offsets of the disk centres from the centre of mass, and diameters).
 
 Two bodies touch when any of their disk pairs touches; ``fused_time_to_contact`` finds
-the earliest such time with one guaranteed-earliest search over all pairs at once.
+the earliest such time with one guaranteed-earliest search over all pairs at once, and
+``fused_earliest_contact`` runs that search for many candidate partners of one body at
+once, best first (each candidate's steps exactly those of ``fused_time_to_contact``).
 """
 
 import math
@@ -22,6 +24,131 @@ from .disk_pair import (APPROACH_TOL, F_TOL, pair_gap, safe_step, translating_ro
 from .disk_union import union_moments
 
 HEADER = 4  # k, mass, inertia, bounding radius
+
+
+@nb.njit(inline="always")
+def _extents(pa, pb):
+    """la = max |a|, lb = max |b| (disk-centre offsets) and the largest and smallest
+    sigma over all disk pairs."""
+    ka = int(pa[0])
+    kb = int(pb[0])
+    la = 0.0
+    lb = 0.0
+    sig_max = 0.0
+    sig_min = math.inf
+    for p in range(ka):
+        ax = pa[HEADER + 3 * p]
+        ay = pa[HEADER + 3 * p + 1]
+        la = max(la, math.sqrt(ax * ax + ay * ay))
+        for q in range(kb):
+            sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+            sig_max = max(sig_max, sigma)
+            sig_min = min(sig_min, sigma)
+    for q in range(kb):
+        bx = pb[HEADER + 3 * q]
+        by = pb[HEADER + 3 * q + 1]
+        lb = max(lb, math.sqrt(bx * bx + by * by))
+    return la, lb, sig_max, sig_min
+
+
+@nb.njit(inline="always")
+def _bounds(vx, vy, wa, wb, la, lb, reach):
+    """Spin part of the speed bound, |v|^2, the speed bound V and the bound F2."""
+    spin = abs(wa) * la + abs(wb) * lb
+    v2 = vx * vx + vy * vy
+    return spin, v2, math.sqrt(v2) + spin, 2.0 * (reach + la + lb) * (wa * wa * la
+                                                                       + wb * wb * lb)
+
+
+@nb.njit(inline="always")
+def _translating_min(pa, pb, rx, ry, vx, vy, ca, sa, cb, sb, t_max):
+    """Smallest exact quadratic root over all disk pairs (bodies not rotating)."""
+    best = math.inf
+    for p in range(int(pa[0])):
+        ax = pa[HEADER + 3 * p]
+        ay = pa[HEADER + 3 * p + 1]
+        for q in range(int(pb[0])):
+            bx = pb[HEADER + 3 * q]
+            by = pb[HEADER + 3 * q + 1]
+            sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+            t = translating_root(rx + ca * ax - sa * ay - (cb * bx - sb * by),
+                                 ry + sa * ax + ca * ay - (sb * bx + cb * by),
+                                 vx, vy, sigma * sigma, t_max)
+            best = min(best, t)
+    return best
+
+
+@nb.njit(inline="always")
+def _window(rx, ry, vx, vy, v2, reach, t_max):
+    """[lo, hi]: the part of [0, t_max] in which |r + v t| <= reach (lo > hi if none)."""
+    lo = 0.0
+    hi = t_max
+    r2 = rx * rx + ry * ry
+    if v2 > 0.0:
+        rv = rx * vx + ry * vy
+        disc = rv * rv - v2 * (r2 - reach * reach)
+        if disc < 0.0:
+            return math.inf, -math.inf
+        sq = math.sqrt(disc)
+        t_out = (-rv + sq) / v2
+        if t_out < 0.0:
+            return math.inf, -math.inf
+        lo = max(lo, (-rv - sq) / v2)
+        hi = min(hi, t_out)
+    elif r2 > reach * reach:
+        return math.inf, -math.inf
+    return lo, hi
+
+
+PAUSED = 0   # ``_advance`` stopped where the caller's bound passed its limit
+TOUCHES = 1  # a disk pair touches and approaches at the returned time
+LEFT = 2     # the search left the window [., hi] without a contact
+
+
+@nb.njit(inline="always")
+def _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, t, hi, f2, vmax, min_step,
+             floor, limit):
+    """The search of ``fused_time_to_contact`` from time t: (t, TOUCHES, steps) at the
+    first contact, (t, LEFT, steps) once t > hi, or (t, PAUSED, steps) before a step
+    from a t whose bound max(t, floor) exceeds limit (resume from that t). A step
+    evaluates every disk pair at one time (the loop is not split into functions taking
+    the arrays: numba would count references to them at every step)."""
+    n = 0
+    while t <= hi:
+        if max(t, floor) > limit:
+            return t, PAUSED, n
+        n += 1
+        ca, sa = turned(ca0, sa0, wa * t)
+        cb, sb = turned(cb0, sb0, wb * t)
+        step = math.inf
+        for p in range(int(pa[0])):
+            pax = ca * pa[HEADER + 3 * p] - sa * pa[HEADER + 3 * p + 1]
+            pay = sa * pa[HEADER + 3 * p] + ca * pa[HEADER + 3 * p + 1]
+            for q in range(int(pb[0])):
+                pbx = cb * pb[HEADER + 3 * q] - sb * pb[HEADER + 3 * q + 1]
+                pby = sb * pb[HEADER + 3 * q] + cb * pb[HEADER + 3 * q + 1]
+                sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
+                dx = rx + vx * t + pax - pbx
+                dy = ry + vy * t + pay - pby
+                # d' = v + wa x (R a) - wb x (R b), with w x p = (-w p_y, w p_x)
+                f = dx * dx + dy * dy - sigma * sigma
+                fp = 2.0 * (dx * (vx - wa * pay + wb * pby) + dy * (vy + wa * pax - wb * pbx))
+                f_tol = F_TOL * sigma * sigma
+                if f <= f_tol:
+                    approach = APPROACH_TOL * 2.0 * sigma * vmax
+                    if fp < -approach:
+                        return t, TOUCHES, n
+                    if f + f_tol > 0.0:
+                        s = safe_step(f + f_tol, fp, f2)
+                    else:  # overlapping, receding: not before f' can fall to -approach
+                        s = (fp + approach) / f2
+                    step = min(step, max(s, min_step))
+                elif step == math.inf or f + step * (fp - 0.5 * f2 * step) < 0.0:
+                    # this pair's root s comes before the step so far (its lower bound
+                    # f + f' s - F2 s^2 / 2 is negative there): only then solve for s
+                    step = min(step, safe_step(f, fp, f2))
+        t += step
+    return t, LEFT, n
 
 
 @nb.njit
@@ -49,99 +176,141 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     fallen to the approach threshold (f'' >= -F2), so it is stepped by
     (f' + threshold) / F2 (at least the smallest step), not crawled through.
     """
-    ka = int(pa[0])
-    kb = int(pb[0])
-    la = 0.0
-    lb = 0.0
-    sig_max = 0.0
-    sig_min = math.inf
-    for p in range(ka):
-        ax = pa[HEADER + 3 * p]
-        ay = pa[HEADER + 3 * p + 1]
-        la = max(la, math.sqrt(ax * ax + ay * ay))
-        for q in range(kb):
-            sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
-            sig_max = max(sig_max, sigma)
-            sig_min = min(sig_min, sigma)
-    for q in range(kb):
-        bx = pb[HEADER + 3 * q]
-        by = pb[HEADER + 3 * q + 1]
-        lb = max(lb, math.sqrt(bx * bx + by * by))
-    spin = abs(wa) * la + abs(wb) * lb
-    v2 = vx * vx + vy * vy
-    vmax = math.sqrt(v2) + spin
+    la, lb, sig_max, sig_min = _extents(pa, pb)
     reach = sig_max + la + lb
-    f2 = 2.0 * (reach + la + lb) * (wa * wa * la + wb * wb * lb)
+    spin, v2, vmax, f2 = _bounds(vx, vy, wa, wb, la, lb, reach)
     if spin == 0.0 or f2 == 0.0:  # no rotation, or so slow that its bound underflows
-        best = math.inf
-        ca, sa = math.cos(tha), math.sin(tha)
-        cb, sb = math.cos(thb), math.sin(thb)
-        for p in range(ka):
-            ax = pa[HEADER + 3 * p]
-            ay = pa[HEADER + 3 * p + 1]
-            for q in range(kb):
-                bx = pb[HEADER + 3 * q]
-                by = pb[HEADER + 3 * q + 1]
-                sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
-                t = translating_root(rx + ca * ax - sa * ay - (cb * bx - sb * by),
-                                     ry + sa * ax + ca * ay - (sb * bx + cb * by),
-                                     vx, vy, sigma * sigma, t_max)
-                best = min(best, t)
-        return best
-    lo = 0.0
-    hi = t_max
-    r2 = rx * rx + ry * ry
-    if v2 > 0.0:
-        rv = rx * vx + ry * vy
-        disc = rv * rv - v2 * (r2 - reach * reach)
-        if disc < 0.0:
-            return math.inf
-        sq = math.sqrt(disc)
-        t_out = (-rv + sq) / v2
-        if t_out < 0.0:
-            return math.inf
-        lo = max(lo, (-rv - sq) / v2)
-        hi = min(hi, t_out)
-    elif r2 > reach * reach:
-        return math.inf
+        return _translating_min(pa, pb, rx, ry, vx, vy, math.cos(tha), math.sin(tha),
+                                math.cos(thb), math.sin(thb), t_max)
+    lo, hi = _window(rx, ry, vx, vy, v2, reach, t_max)
     if lo > hi:
         return math.inf
     min_step = math.sqrt(2.0 * F_TOL * sig_min * sig_min / (2.0 * vmax * vmax + f2))
     ca0, sa0 = math.cos(tha), math.sin(tha)
     cb0, sb0 = math.cos(thb), math.sin(thb)
-    t = lo
-    while t <= hi:
-        ca, sa = turned(ca0, sa0, wa * t)
-        cb, sb = turned(cb0, sb0, wb * t)
-        step = math.inf
-        for p in range(ka):
-            pax = ca * pa[HEADER + 3 * p] - sa * pa[HEADER + 3 * p + 1]
-            pay = sa * pa[HEADER + 3 * p] + ca * pa[HEADER + 3 * p + 1]
-            for q in range(kb):
-                pbx = cb * pb[HEADER + 3 * q] - sb * pb[HEADER + 3 * q + 1]
-                pby = sb * pb[HEADER + 3 * q] + cb * pb[HEADER + 3 * q + 1]
-                sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
-                dx = rx + vx * t + pax - pbx
-                dy = ry + vy * t + pay - pby
-                # d' = v + wa x (R a) - wb x (R b), with w x p = (-w p_y, w p_x)
-                f = dx * dx + dy * dy - sigma * sigma
-                fp = 2.0 * (dx * (vx - wa * pay + wb * pby) + dy * (vy + wa * pax - wb * pbx))
-                f_tol = F_TOL * sigma * sigma
-                if f <= f_tol:
-                    approach = APPROACH_TOL * 2.0 * sigma * vmax
-                    if fp < -approach:
-                        return t
-                    if f + f_tol > 0.0:
-                        s = safe_step(f + f_tol, fp, f2)
-                    else:  # overlapping, receding: not before f' can fall to -approach
-                        s = (fp + approach) / f2
-                    step = min(step, max(s, min_step))
-                elif step == math.inf or f + step * (fp - 0.5 * f2 * step) < 0.0:
-                    # this pair's root s comes before the step so far (its lower bound
-                    # f + f' s - F2 s^2 / 2 is negative there): only then solve for s
-                    step = min(step, safe_step(f, fp, f2))
-        t += step
-    return math.inf
+    t, status, _ = _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, lo, hi, f2,
+                            vmax, min_step, 0.0, math.inf)
+    return t if status == TOUCHES else math.inf
+
+
+# columns of the work array of ``fused_earliest_contact`` (one row per candidate row)
+W_KEY = 0       # proven lower bound of the row's contact time (inf: out of the search)
+W_T = 1         # the row's search time (its contact time once W_STATE is RESOLVED)
+W_HI = 2        # end of its window
+W_F2 = 3        # its bound F2
+W_VMAX = 4      # its speed bound V
+W_MIN_STEP = 5  # its smallest step
+W_CB = 6        # cos and sin of its thb
+W_SB = 7
+W_STATE = 8     # NEW, SEARCHING, RESOLVED (translating: W_T is its contact) or OUT
+W_STEPS = 9     # search steps (evaluations of all disk pairs at one time) taken by it
+BATCH_WORK_COLS = 10
+NEW = 0.0
+SEARCHING = 1.0
+RESOLVED = 2.0
+OUT = 3.0
+
+
+@nb.njit
+def fused_earliest_contact(pa, pb, tha, wa, cand, n_cand, t_max, work):
+    """The candidate that touches body a first, and when (batched time_to_contact).
+
+    ``cand`` rows 0 .. n_cand - 1 are candidates b, columns [t_in, rx, ry, vx, vy, thb,
+    wb] (relative quantities "a minus b" as ``fused_time_to_contact`` takes them; body
+    a's angle tha and angular velocity wa are shared, ``pb`` is the parameter array of
+    every b); t_in, a lower bound of the row's contact time or <= 0 if none is known
+    (e.g. the time its bounding circle comes within range), orders and prunes the
+    search (a t_in too large by some delta can make the result up to delta late).
+    Columns from 7 on are the caller's; ``cand`` is only read (rows stay in place).
+    ``work``: float64 scratch of shape (len(cand), BATCH_WORK_COLS), set up by every
+    call; afterwards work[r, W_STEPS] holds the search steps row r took (0 for a row
+    never searched). t_max >= 0 (may be inf).
+
+    Returns (k, t): the row touching earliest in [0, t_max] and t, equal bit for bit to
+    ``fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max)`` of row k,
+    with no row's smaller; (-1, inf) if none touches by t_max. Each row runs exactly the
+    single kernel's step sequence (whose steps do not depend on t_max), best first: its
+    search time is a proven lower bound of its contact, and the row with the smallest
+    bound max(search time, t_in) is always the one advanced (until it passes the
+    runner-up's), so the first row to find a contact touches first, and no row is
+    searched beyond that contact. A row is set up (window, F2, cos and sin of thb) only
+    when it is first advanced; body a's part (la, sigmas, cos and sin of tha) once.
+    """
+    la, lb, sig_max, sig_min = _extents(pa, pb)
+    reach = sig_max + la + lb
+    ca0 = math.cos(tha)
+    sa0 = math.sin(tha)
+    for r in range(n_cand):
+        key = max(cand[r, 0], 0.0)
+        work[r, W_KEY] = key if key <= t_max else math.inf
+        work[r, W_STATE] = NEW
+        work[r, W_STEPS] = 0.0
+    while True:
+        # the row of the smallest bound, and the runner-up's bound
+        k = -1
+        k_min = math.inf
+        k_next = math.inf
+        for r in range(n_cand):  # without branches: which row wins is unpredictable
+            key = work[r, W_KEY]
+            k_next = min(k_next, max(k_min, key))
+            k = r if key < k_min else k
+            k_min = min(k_min, key)
+        if k < 0:
+            return -1, math.inf
+        state = work[k, W_STATE]
+        if state == RESOLVED:
+            return k, work[k, W_T]
+        rx = cand[k, 1]
+        ry = cand[k, 2]
+        vx = cand[k, 3]
+        vy = cand[k, 4]
+        wb = cand[k, 6]
+        if state == NEW:
+            spin, v2, vmax, f2 = _bounds(vx, vy, wa, wb, la, lb, reach)
+            thb = cand[k, 5]
+            if spin == 0.0 or f2 == 0.0:
+                t = _translating_min(pa, pb, rx, ry, vx, vy, ca0, sa0, math.cos(thb),
+                                     math.sin(thb), t_max)
+                work[k, W_T] = t
+                work[k, W_KEY] = t
+                work[k, W_STATE] = RESOLVED
+                continue
+            lo, hi = _window(rx, ry, vx, vy, v2, reach, t_max)
+            if lo > hi:
+                work[k, W_KEY] = math.inf
+                work[k, W_STATE] = OUT
+                continue
+            min_step = math.sqrt(2.0 * F_TOL * sig_min * sig_min / (2.0 * vmax * vmax + f2))
+            cb0 = math.cos(thb)
+            sb0 = math.sin(thb)
+            work[k, W_HI] = hi
+            work[k, W_F2] = f2
+            work[k, W_VMAX] = vmax
+            work[k, W_MIN_STEP] = min_step
+            work[k, W_CB] = cb0
+            work[k, W_SB] = sb0
+            work[k, W_STATE] = SEARCHING
+            t = lo
+        else:
+            t = work[k, W_T]
+            hi = work[k, W_HI]
+            f2 = work[k, W_F2]
+            vmax = work[k, W_VMAX]
+            min_step = work[k, W_MIN_STEP]
+            cb0 = work[k, W_CB]
+            sb0 = work[k, W_SB]
+        floor = max(cand[k, 0], 0.0)
+        t, status, n_steps = _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, t,
+                                      hi, f2, vmax, min_step, floor, k_next)
+        work[k, W_STEPS] += n_steps
+        work[k, W_T] = t
+        if status == TOUCHES:
+            return k, t
+        if status == LEFT:
+            work[k, W_KEY] = math.inf
+            work[k, W_STATE] = OUT
+        else:  # another row's bound is smaller now: advance that one
+            work[k, W_KEY] = max(t, floor)
 
 
 @nb.njit
@@ -223,7 +392,8 @@ def _pair_state(pa, pb, p, q, rx, ry, vx, vy, ca, sa, wa, cb, sb, wb):
     return dist - sigma, speed, sigma, dx, dy, pax, pay
 
 
-FUSED_KERNELS = ShapeKernels(fused_time_to_contact, fused_contact, fused_gap)
+FUSED_KERNELS = ShapeKernels(fused_time_to_contact, fused_contact, fused_gap,
+                             fused_earliest_contact)
 
 
 def _as_offsets(offsets):
