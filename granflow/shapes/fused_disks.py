@@ -18,7 +18,7 @@ import numpy as np
 
 from .._validate import finite, positive
 from ..errors import ParameterError
-from .base import Shape, ShapeKernels
+from .base import EARLIEST_CONTACT_WORK_COLS, Shape, ShapeKernels
 from .disk_pair import (APPROACH_TOL, F_TOL, pair_gap, safe_step, translating_root,
                         turned)
 from .disk_union import union_moments
@@ -205,6 +205,7 @@ W_SB = 7
 W_STATE = 8     # NEW, SEARCHING, RESOLVED (translating: W_T is its contact) or OUT
 W_STEPS = 9     # search steps (evaluations of all disk pairs at one time) taken by it
 BATCH_WORK_COLS = 10
+assert BATCH_WORK_COLS <= EARLIEST_CONTACT_WORK_COLS  # what the engine provides
 NEW = 0.0
 SEARCHING = 1.0
 RESOLVED = 2.0
