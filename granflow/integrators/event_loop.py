@@ -64,9 +64,9 @@ RECORD = True
 
 # Every function of the loop is compiled without numba's reference counting: with it,
 # each call of a function that is not inlined increments and decrements the count of
-# every array argument atomically (predict_collisions takes about 20 arrays: that was
-# about 40 % of the cost of a collision of disks). The loop therefore allocates nothing;
-# its scratch array ``cand`` comes from the engine.
+# every array argument atomically (predict_collisions takes about 20 arrays; without
+# it a collision of disks costs 1.08 instead of 1.48 us). The loop therefore allocates
+# nothing; its scratch arrays ``cand`` and ``work`` come from the engine.
 jit = functools.partial(nb.njit, cache=True, _nrt=False)
 
 INF = math.inf
