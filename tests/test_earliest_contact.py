@@ -201,3 +201,16 @@ def test_rows_without_rotation(wa, wb):
 def test_fused_kernels_offer_the_batched_search():
     assert FUSED_KERNELS.earliest_contact is fused_earliest_contact
     assert gf.Disk().kernels().earliest_contact is None
+
+
+@settings(max_examples=60, deadline=None)
+@given(sa=st.one_of(shapes, gst.disks()), sb=st.one_of(shapes, gst.disks()))
+def test_parameter_tail_is_the_disk_pair_extremes(sa, sb):
+    """The kernels read max |o|, max D and min D from the end of params(); the sigma
+    extremes built from them equal the maxima and minima over disk pairs bit for bit."""
+    from granflow.shapes.fused_disks import _extents
+    (oa, da), (ob, db) = sa.disks(), sb.disks()
+    arm = [max(max(math.sqrt(x * x + y * y) for x, y in o), 0.0) for o in (oa, ob)]
+    sigmas = [0.5 * (p + q) for p in da for q in db]
+    assert _extents(sa.params(), sb.params()) == (arm[0], arm[1], max(sigmas),
+                                                 min(sigmas))

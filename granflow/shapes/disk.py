@@ -2,7 +2,8 @@
 
 Smooth disks exchange no torque, so a disk scene compiles no rotation
 (``rotating = False``): angles and angular velocities stay as given.
-Parameters use the ``FusedDisks`` layout with one centred disk.
+Parameters use the ``FusedDisks`` layout with one centred disk (and its tail
+[max |o|, max D, min D] = [0, D, D]).
 """
 
 import math
@@ -73,7 +74,7 @@ class Disk(Shape):
 
     def params(self):
         return np.array([1.0, self.mass, self.moment_of_inertia, self.bounding_radius,
-                         0.0, 0.0, self.diameter])
+                         0.0, 0.0, self.diameter, 0.0, self.diameter, self.diameter])
 
     def kernels(self):
         return DISK_KERNELS

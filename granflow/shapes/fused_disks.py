@@ -1,8 +1,10 @@
 """``FusedDisks``: a rigid union of disks, and ``FusedDisks.dumbbell``, the paper's body.
 
 Parameter array (``params()``), shared with ``Disk``:
-``[k, mass, moment_of_inertia, bounding_radius, ox_0, oy_0, D_0, ..., ox_k-1, oy_k-1, D_k-1]``
-(body-frame offsets of the disk centres from the centre of mass, and diameters).
+``[k, mass, moment_of_inertia, bounding_radius, ox_0, oy_0, D_0, ..., ox_k-1, oy_k-1, D_k-1,
+max |o|, max D, min D]`` (body-frame offsets of the disk centres from the centre of
+mass, and diameters; then the largest offset length and the largest and smallest
+diameter, which the kernels would otherwise recompute at every call).
 
 Two bodies touch when any of their disk pairs touches; ``fused_time_to_contact`` finds
 the earliest such time with one guaranteed-earliest search over all pairs at once, and
@@ -29,26 +31,20 @@ HEADER = 4  # k, mass, inertia, bounding radius
 @nb.njit(inline="always")
 def _extents(pa, pb):
     """la = max |a|, lb = max |b| (disk-centre offsets) and the largest and smallest
-    sigma over all disk pairs."""
-    ka = int(pa[0])
-    kb = int(pb[0])
-    la = 0.0
-    lb = 0.0
-    sig_max = 0.0
-    sig_min = math.inf
-    for p in range(ka):
-        ax = pa[HEADER + 3 * p]
-        ay = pa[HEADER + 3 * p + 1]
-        la = max(la, math.sqrt(ax * ax + ay * ay))
-        for q in range(kb):
-            sigma = 0.5 * (pa[HEADER + 3 * p + 2] + pb[HEADER + 3 * q + 2])
-            sig_max = max(sig_max, sigma)
-            sig_min = min(sig_min, sigma)
-    for q in range(kb):
-        bx = pb[HEADER + 3 * q]
-        by = pb[HEADER + 3 * q + 1]
-        lb = max(lb, math.sqrt(bx * bx + by * by))
-    return la, lb, sig_max, sig_min
+    sigma over all disk pairs, from the parameters' tail (exactly the maximum and
+    minimum over pairs of (D_p + D_q) / 2: rounding is monotonic)."""
+    ta = HEADER + 3 * int(pa[0])
+    tb = HEADER + 3 * int(pb[0])
+    return (pa[ta], pb[tb], 0.5 * (pa[ta + 1] + pb[tb + 1]),
+            0.5 * (pa[ta + 2] + pb[tb + 2]))
+
+
+def params_tail(offsets, diameters):
+    """[max |o|, max D, min D] (the end of the parameter array; |o| rounded as the
+    kernels would compute it, sqrt(ox * ox + oy * oy))."""
+    arm = max([0.0] + [math.sqrt(float(x) * float(x) + float(y) * float(y))
+                       for x, y in offsets])
+    return [arm, float(np.max(diameters)), float(np.min(diameters))]
 
 
 @nb.njit(inline="always")
@@ -484,9 +480,10 @@ class FusedDisks(Shape):
 
     def params(self):
         k = len(self.offsets)
-        out = np.empty(HEADER + 3 * k)
+        out = np.empty(HEADER + 3 * k + 3)
         out[:HEADER] = (k, self.mass, self.moment_of_inertia, self.bounding_radius)
-        out[HEADER:] = np.column_stack([self.offsets, self.diameters]).ravel()
+        out[HEADER:-3] = np.column_stack([self.offsets, self.diameters]).ravel()
+        out[-3:] = params_tail(self.offsets, self.diameters)
         return out
 
     def kernels(self):
