@@ -191,7 +191,9 @@ class EventDrivenEngine(CheckpointArrays):
         self.burst = np.zeros(n, np.int64)
         peculiar = self.vel.copy()
         peculiar[:, 0] -= boundary.streaming_velocity(self.pos[:, 1], state.box)
-        vscale = math.sqrt(float(np.mean(np.sum(peculiar ** 2, axis=1))))
+        # speed scale of the bodies' surfaces: peculiar and rotational (omega R)
+        spin = self.angv * shape.bounding_radius if type(shape).rotating else 0.0
+        vscale = math.sqrt(float(np.mean(np.sum(peculiar ** 2, axis=1) + spin ** 2)))
         vscale = max(vscale, abs(gamma) * rng, 1e-300)
         if boundary.sheared:
             # adjacent bands slide half a cell per period: narrower search windows and

@@ -25,9 +25,11 @@ re-based, so they stay small):
   so cell crossings are driven by the peculiar velocity only. Adjacent bands slide by
   shear_rate h per unit time; neighbour cells in the band above and below are taken for
   the whole drift until the next re-base (period REBASE_DRIFT w / (shear_rate h), a
-  drift of half a cell), at which every body is re-predicted. A cell's members are one row of the table
-  ``cmem`` (cells x capacity; ``ccnt`` members in each, ``slot`` the column of a body):
-  a scan reads consecutive indices instead of chasing a linked list. The capacity is
+  drift of half a cell), at which every body is re-predicted (without shear the period
+  is 100 ranges over the speed scale, and bodies are re-predicted there too). A cell's
+  members are one row of the table ``cmem`` (cells x capacity; ``ccnt`` members in
+  each, ``slot`` the column of a body): a scan reads consecutive indices instead of
+  chasing a linked list. The capacity is
   the number of bodies that fit in a cell without overlap (``cell_capacity``), so a
   row never overflows.
 * Stable rule for rounding-level overlaps is in the shape kernels; a predicted contact
@@ -302,9 +304,11 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
     """Scan the neighbour cells of body i and keep its earliest collision candidate.
 
     Starts from the current candidate ev_t[i] (set it to inf for a full re-prediction).
-    Under shear the search ends at the end of the re-base period, fs[F_REBASE]: every
-    body is re-predicted there, so no later contact is ever executed (a horizon of half
-    a period on average makes a full prediction of sheared dumbbells about 8 % cheaper).
+    The search ends at the end of the re-base period, fs[F_REBASE]: every body is
+    re-predicted there, so no later contact is ever executed. That bounds every search
+    (rotating bodies at exactly zero relative velocity that never touch would otherwise
+    be searched forever) and, under shear, where the period is short, makes a full
+    prediction of dumbbells about 8 % cheaper.
     ``columns``: SCAN_ALL, or after a crossing in x only the column that has just come
     into reach (SCAN_RIGHT after x+, SCAN_LEFT after x-). That suffices: the window
     searched in a sliding band only shrinks as time goes on (it ends at the re-base),
@@ -341,7 +345,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
     if SHEARED:
         offset += geo[6] * ly * t
     limit = ev_t[i]
-    if SHEARED and fs[F_REBASE] < limit:
+    if fs[F_REBASE] < limit:
         limit = fs[F_REBASE]
     best = limit
     n_cand = 0
@@ -656,9 +660,9 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
     The band frames and the shear offset advance to t0. If the re-base period ends at
-    t0, the next one starts and, under shear, every body is re-predicted (the cells
-    searched in sliding bands cover one period). Keys shift uniformly, which leaves
-    the tournament tree valid.
+    t0, the next one starts and every body is re-predicted (searches end at the period's
+    end; under shear the cells searched in sliding bands cover one period). Keys shift
+    uniformly, which leaves the tournament tree valid.
     """
     n = len(tloc)
     lx = geo[0]
@@ -680,10 +684,9 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
     fs[F_REBASE] -= t0
     if fs[F_REBASE] <= 0.0:
         fs[F_REBASE] = fs[F_PERIOD]
-        if SHEARED:
-            predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
-                        band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m,
-                        cand, work)
+        predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
+                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m,
+                    cand, work)
 
 
 @jit

@@ -91,3 +91,27 @@ def test_two_bodies():
     # each elastic collision changes the energy by a few rounding errors; with one pair
     # they need not cancel, so the bound is linear: 1e5 collisions x 4 eps = 9e-11
     assert float(vals[1]) <= 1e5 * 4 * EPS and vals[3] == "0"
+
+
+def test_spinning_bodies_at_rest_that_never_touch_end_their_search():
+    """Two bodies of two small disks (diameter 0.2 at +-1 from the centre) at rest, one
+    unit apart, spinning in step: their disks stay at least 1 apart forever, yet each is
+    inside the other's reach, and with zero relative velocity the contact search has
+    no window end. It must stop at the re-base (every body is re-predicted there), so
+    advance returns, with no collision and the angles turned exactly (in a child process
+    with a time limit: a regression would hang)."""
+    out = run_isolated("""
+        import numpy as np, granflow as gf
+        shape = gf.FusedDisks([[-1.0, 0.0], [1.0, 0.0]], diameters=0.2)
+        scene = gf.Scene(shape, gf.NormalRestitution(1.0), gf.Periodic())
+        state = gf.State(np.array([[3.0, 5.0], [4.0, 5.0]]), np.zeros((2, 2)), np.zeros(2),
+                         np.ones(2), np.array([10.0, 10.0]))
+        sim = gf.Simulation(scene, state)
+        sim.advance(500.0, record=False)
+        print(sim.counters["collisions"], sim.counters["rebases"], float(sim.state.angles[0]))
+    """)
+    collisions, rebases, angle = out.split()
+    assert int(collisions) == 0
+    assert int(rebases) >= 2  # period 100 ranges / (omega R) = 200: searches cut twice
+    assert abs(float(angle) - 500.0) < 1e-9
+
