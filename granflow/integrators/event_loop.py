@@ -29,9 +29,8 @@ re-based, so they stay small):
   is 100 ranges over the speed scale, and bodies are re-predicted there too). A cell's
   members are one row of the table ``cmem`` (cells x capacity; ``ccnt`` members in
   each, ``slot`` the column of a body): a scan reads consecutive indices instead of
-  chasing a linked list. The capacity is
-  the number of bodies that fit in a cell without overlap (``cell_capacity``), so a
-  row never overflows.
+  chasing a linked list. The capacity is the number of bodies that fit in a cell
+  without overlap (``cell_capacity``), so a row never overflows.
 * Stable rule for rounding-level overlaps is in the shape kernels; a predicted contact
   that is found not approaching (g . n >= 0) exchanges no impulse.
 * Inelastic collapse: a body with more than ``collapse_count`` consecutive collisions

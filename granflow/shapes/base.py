@@ -29,11 +29,12 @@ positive; a body-frame point o sits at position + R(angle) o.
     from 7 on are the caller's, and ``cand`` is only read); body a's angle tha and
     angular velocity wa are shared, ``pb`` is every b's parameter array. ``work``:
     float64 scratch the engine gives, one row per row of ``cand`` and
-    ``EARLIEST_CONTACT_WORK_COLS`` (16, below) columns, the most a kernel may use. Returns the row k that touches first in
-    [0, t_max] (t_max >= 0) and its time t, where t equals ``time_to_contact`` of row k
-    bit for bit and no row's ``time_to_contact`` is smaller (a t_low too large by some
-    delta can make t up to delta late); (-1, inf) if none touches. ``None`` (the
-    default): the engine calls ``time_to_contact`` per candidate.
+    ``EARLIEST_CONTACT_WORK_COLS`` (16, below) columns, the most a kernel may use.
+    Returns the row k that touches first in [0, t_max] (t_max >= 0) and its time t,
+    where t equals ``time_to_contact`` of row k bit for bit and no row's
+    ``time_to_contact`` is smaller (a t_low too large by some delta can make t up to
+    delta late); (-1, inf) if none touches. ``None`` (the default): the engine calls
+    ``time_to_contact`` per candidate.
 
 A shape whose bodies never change how they touch when they spin (a disk) sets the
 class attribute ``rotating = False`` and the engine compiles no rotation.
