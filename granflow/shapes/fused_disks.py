@@ -139,9 +139,11 @@ def _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, t, hi, f2, vmax
                     else:  # overlapping, receding: not before f' can fall to -approach
                         s = (fp + approach) / f2
                     step = min(step, max(s, min_step))
-                elif step == math.inf or f + step * (fp - 0.5 * f2 * step) < 0.0:
-                    # this pair's root s comes before the step so far (its lower bound
-                    # f + f' s - F2 s^2 / 2 is negative there): only then solve for s
+                else:
+                    # every pair's step is solved for: the pairs are independent, so the
+                    # square roots and divisions overlap (skipping pairs whose bound is
+                    # still positive at the smallest step so far chains them: the replay
+                    # of examples/earliest_contact_replay.py ran 6 % slower)
                     step = min(step, safe_step(f, fp, f2))
         t += step
     return t, LEFT, n
@@ -159,8 +161,7 @@ def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     max |b|), |d| <= reach + max |a| + max |b| and |d''| <= A = wa^2 max|a| + wb^2 max|b|,
     so every pair has f'' = 2 |d'|^2 + 2 d . d'' >= -F2, F2 = 2 (reach + max |a| +
     max |b|) A. From t no pair's root lies before t + s, s the smallest over pairs of
-    the positive root of f + f' s - F2 s^2 / 2 (Newton from above near a simple root);
-    a pair's root is solved for only if its bound is negative at the smallest s so far.
+    the positive root of f + f' s - F2 s^2 / 2 (Newton from above near a simple root).
     Contact: some pair with f <= F_TOL sigma^2 and approaching. A pair within that
     tolerance but not approaching (grazing, or a rounding-deep overlap receding) is
     stepped past keeping f > -F_TOL sigma^2, by at least
