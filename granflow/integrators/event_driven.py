@@ -17,6 +17,7 @@ from ..errors import InelasticCollapse, ParameterError
 from . import event_loop as L
 from ..shapes.base import EARLIEST_CONTACT_WORK_COLS, no_earliest_contact
 from .base import CheckpointArrays, Integrator
+from .event_queue import event_queue_arrays
 from ..codegen import specialised
 
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
@@ -24,7 +25,7 @@ MIN_CELLS = 3  # cells across the box in each direction, at least
 REBASE_DRIFT = 0.5  # cells adjacent bands slide past each other per re-base period
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",
                       "ccnt", "slot", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
-                      "cr_kind", "tree", "tkey", "lastc", "burst", "fs", "ic")
+                      "cr_kind", "lastc", "burst", "fs", "ic")
 
 
 def loop_for(scene, record):
@@ -184,9 +185,7 @@ class EventDrivenEngine(CheckpointArrays):
         self.ev_ky = np.zeros(n, np.int64)
         self.cr_t = np.full(n, np.inf)
         self.cr_kind = np.zeros(n, np.int64)
-        self.m = 1 << max(1, (n - 1).bit_length())
-        self.tree = np.full(2 * self.m, -1, np.int64)
-        self.tkey = np.full(2 * self.m, np.inf)
+        self.queue, self.qoff = event_queue_arrays(n)
         self.lastc = np.full(n, -np.inf)
         self.burst = np.zeros(n, np.int64)
         peculiar = self.vel.copy()
@@ -218,7 +217,7 @@ class EventDrivenEngine(CheckpointArrays):
         loop.predict_all(0.0, self.sp, self.bp, self.pos, self.vel, self.ang, self.angv,
                          self.tloc, self.cnt, self.cell, self.cmem, self.ccnt, self.geo,
                          self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
-                         self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
+                         self.ev_ky, self.cr_t, self.cr_kind, self.queue, self.qoff,
                          self.cand, self.work)
 
     def _scratch(self):
@@ -266,7 +265,7 @@ class EventDrivenEngine(CheckpointArrays):
                               self.ang, self.angv, self.tloc, self.cnt, self.cell,
                               self.cmem, self.ccnt, self.slot, self.geo, self.band_x0,
                               self.fs, self.ic, self.ev_t, self.ev_j, self.ev_cnt,
-                              self.ev_ky, self.cr_t, self.cr_kind, self.tree, self.tkey, self.m,
+                              self.ev_ky, self.cr_t, self.cr_kind, self.queue, self.qoff,
                               self.lastc, self.burst, self.cand, self.work, *buf)
             if record:
                 k = int(self.ic[L.I_LOG])
@@ -310,7 +309,11 @@ class EventDrivenEngine(CheckpointArrays):
                                                         engine.geo[:2])):
             raise ParameterError("the checkpoint was written for another scene (its cell "
                                  "geometry does not match this scene's shape and box)")
-        engine.m = len(engine.tree) // 2
         engine.loops = {}
         engine._scratch()
+        # the event queue is a function of the keys min(ev_t, cr_t): rebuilt, it is the
+        # one the original held (so the event order, and the run, are the same)
+        engine.queue, engine.qoff = event_queue_arrays(len(engine.tloc))
+        engine._loop(False).build_queue(engine.queue, engine.qoff, engine.ev_t,
+                                        engine.cr_t, len(engine.tloc))
         return engine

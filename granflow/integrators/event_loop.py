@@ -11,8 +11,8 @@ re-based, so they stay small):
 
 * Free flight, lazy updates: body i moved at its own clock ``tloc[i]``; its position at
   t is pos + vel (t - tloc).
-* One event per body in a tournament tree (winner ``tree``, key ``tkey`` per node)
-  keyed by min(ev_t, cr_t): ``ev_*`` is its best pair-collision candidate (time,
+* One event per body in a 4-ary tournament tree ``queue`` (``event_queue.py``) keyed
+  by min(ev_t, cr_t): ``ev_*`` is its best pair-collision candidate (time,
   partner, partner's counter when predicted, image row ky of the partner), ``cr_*`` its
   next cell crossing. A candidate whose partner's counter moved is stale: the body is
   fully re-predicted. After a crossing in x only the newly reachable column is scanned
@@ -45,6 +45,7 @@ import math
 import numba as nb
 
 from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
+from granflow.integrators.event_queue import queue_build, queue_root, queue_update
 from granflow.integrators.periodic_index import (image_multiple, nearest_image,
                                                   neighbour_band, wrap_index)
 
@@ -98,52 +99,6 @@ I_COLLAPSE_N = 6   # collapse detection count threshold
 I_COLLAPSE_I = 7   # body that triggered the collapse
 I_COLLAPSE_J = 8   # its last partner
 I_EVENTS = 9       # events processed (all kinds)
-
-
-@jit(inline="always")
-def _key(ev_t, cr_t, i):
-    a = ev_t[i]
-    b = cr_t[i]
-    return a if a < b else b
-
-
-@jit
-def tree_update(tree, tkey, ev_t, cr_t, m, i):
-    """Re-establish the tournament tree above leaf i (O(log N)). Node k holds the winner
-    tree[k] and its key tkey[k]; the left child wins ties.
-
-    The new winner of each node on the path is carried up: it is the one below or the
-    sibling's, so each level reads one sibling; it stops at the first node that already
-    holds it (about 10 % faster than comparing both children per level).
-    """
-    k = m + i
-    key = _key(ev_t, cr_t, i)
-    win = i
-    tkey[k] = key
-    while k > 1:
-        sib = k ^ 1
-        sk = tkey[sib]
-        if (sk <= key) if (k & 1) else (sk < key):
-            key = sk
-            win = tree[sib]
-        k >>= 1
-        if tree[k] == win and tkey[k] == key:
-            return
-        tree[k] = win
-        tkey[k] = key
-
-
-@jit
-def tree_build(tree, tkey, ev_t, cr_t, m, n):
-    """Build the tournament tree over n bodies (leaves m .. m + n - 1)."""
-    for i in range(m):
-        tree[m + i] = i if i < n else -1
-        tkey[m + i] = _key(ev_t, cr_t, i) if i < n else INF
-    for k in range(m - 1, 0, -1):
-        left = 2 * k
-        win = left if tkey[left] <= tkey[left + 1] else left + 1
-        tree[k] = tree[win]
-        tkey[k] = tkey[win]
 
 
 @jit(inline="always")
@@ -569,9 +524,9 @@ def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo, ban
 
 @jit
 def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
-                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, cand, work):
-    """Full prediction for every body, then rebuild the tree (``cand``, ``work``: scratch
-    of ``predict_collisions``)."""
+                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, cand, work):
+    """Full prediction for every body, then rebuild the event queue (``cand``,
+    ``work``: scratch of ``predict_collisions``)."""
     n = len(tloc)
     for i in range(n):
         ev_t[i] = INF
@@ -579,7 +534,13 @@ def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo
         predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
                            geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL, cand, work)
-    tree_build(tree, tkey, ev_t, cr_t, m, n)
+    queue_build(queue, qoff, ev_t, cr_t, n)
+
+
+@jit
+def build_queue(queue, qoff, ev_t, cr_t, n):
+    """The event queue of the bodies' current keys (e.g. after restoring a checkpoint)."""
+    queue_build(queue, qoff, ev_t, cr_t, n)
 
 
 @jit
@@ -655,13 +616,13 @@ def overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs, tol,
 
 @jit
 def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0, fs,
-           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand, work):
+           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, cand, work):
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
     The band frames and the shear offset advance to t0. If the re-base period ends at
     t0, the next one starts and every body is re-predicted (searches end at the period's
     end; under shear the cells searched in sliding bands cover one period). Keys shift
-    uniformly, which leaves the tournament tree valid.
+    uniformly, which leaves the event queue valid.
     """
     n = len(tloc)
     lx = geo[0]
@@ -671,8 +632,8 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
         ev_t[i] -= t0
         cr_t[i] -= t0
         lastc[i] -= t0
-    for k in range(len(tkey)):
-        tkey[k] -= t0
+    for k in range(len(queue)):
+        queue[k, 0] -= t0
     if SHEARED:
         for b in range(len(band_x0)):
             x0 = band_frame(geo, band_x0, b, t0)
@@ -684,13 +645,13 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
     if fs[F_REBASE] <= 0.0:
         fs[F_REBASE] = fs[F_PERIOD]
         predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
-                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m,
+                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff,
                     cand, work)
 
 
 @jit
 def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
-        band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, burst,
+        band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, burst,
         cand, work, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
     """Process events until t_stop (then every body is synchronised and time re-based to
     t_stop), until the collision log is full, or until collapse. Returns the status."""
@@ -698,12 +659,11 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
     while True:
         if RECORD and ic[I_LOG] >= log_cap:
             return 1
-        i = tree[1]
-        te = tkey[1]
+        i, te = queue_root(queue, qoff)
         t_rb = fs[F_REBASE]
         if t_rb < te and t_rb < t_stop:
             rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
-                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc,
+                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc,
                    cand, work)
             t_stop -= t_rb
             ic[I_REBASE] += 1
@@ -722,7 +682,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
                                cand, work)
-            tree_update(tree, tkey, ev_t, cr_t, m, i)
+            queue_update(queue, qoff, ev_t, cr_t, i)
             continue
         j = ev_j[i]
         if cnt[j] != ev_cnt[i]:
@@ -731,7 +691,7 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand, work)
-            tree_update(tree, tkey, ev_t, cr_t, m, i)
+            queue_update(queue, qoff, ev_t, cr_t, i)
             continue
         collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
                             ic, ev_j, ev_ky, lastc, burst, log_t, log_i, log_j, log_p,
@@ -743,10 +703,10 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand, work)
-            tree_update(tree, tkey, ev_t, cr_t, m, b)
+            queue_update(queue, qoff, ev_t, cr_t, b)
         if collapsed:
             return 2
     rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
-           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, tree, tkey, m, lastc, cand, work)
+           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, cand, work)
     fs[F_T] = 0.0
     return 0
