@@ -1,7 +1,9 @@
 """``ProgressBar``: one self-overwriting status line of a run on a terminal.
 
 Shows the phase, strain done (of the total, when known), collisions per wall-clock
-second, the estimated time left and the current standard errors of S and T. It writes
+second, the estimated time left ("ETA <= t" when it is an upper bound, "ETA t1-t2"
+when only bounds are known, as while an automatic equilibration runs) and the current
+standard errors of S and T. It writes
 to stderr only when that is a terminal (and only if enabled), at most every
 ``interval`` seconds, so it costs nothing in scripts, tests and pipes.
 """
@@ -27,9 +29,11 @@ class ProgressBar:
         """Whether an ``update`` now would draw (callers skip costly inputs if not)."""
         return self.enabled and time.monotonic() - self._last >= self.interval
 
-    def update(self, phase, done, total, rate, eta=None, errors=None):
+    def update(self, phase, done, total, rate, eta=None, errors=None, eta_at_most=False):
         """Redraw: ``phase`` text, ``done``/``total`` strain (total None if unknown),
-        ``rate`` collisions per second, ``eta`` seconds left, ``errors`` name -> text."""
+        ``rate`` collisions per second, ``eta`` seconds left (an upper bound if
+        ``eta_at_most``; a pair (lower, upper) if only bounds are known),
+        ``errors`` name -> text."""
         if not self.due():
             return
         self._last = time.monotonic()
@@ -41,7 +45,10 @@ class ProgressBar:
             bar, where = "", f"strain {done:.4g}"
         parts = [f"{phase} {bar}{where}", f"{rate:.3g} coll/s"]
         if eta is not None:
-            parts.append(f"ETA {_clock(eta)}")
+            if isinstance(eta, tuple):
+                parts.append(f"ETA {_clock(eta[0])}-{_clock(eta[1])}")
+            else:
+                parts.append(f"ETA {'<= ' if eta_at_most else ''}{_clock(eta)}")
         for name, text in (errors or {}).items():
             parts.append(f"{name} err {text}")
         self.stream.write("\r\033[K" + " | ".join(parts))

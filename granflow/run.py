@@ -204,6 +204,7 @@ class Run:
         self._wall0 = self.progress.wall_s
         self._written = -math.inf
         self._coll0 = self.simulation.counters["collisions"]
+        self._eq0 = self.progress.eq_strain  # equilibration strain before this session
         self._bar = ProgressBar(progress)
         try:
             self._write(force=True)
@@ -315,18 +316,36 @@ class Run:
         p, sim = self.progress, self.simulation
         now = time.monotonic()
         rate = (sim.counters["collisions"] - self._coll0) / max(now - self._session, 1e-9)
-        eta, errors = None, {}
-        if phase == "measuring":
+        eta, errors, at_most = None, {}, False
+        if phase == "equilibrating":
+            eta, at_most = self._equilibration_eta(now, done, total)
+        elif phase == "measuring":
             t0, n0 = self._measure0
             if p.samples > n0:
                 eta = (now - t0) / (p.samples - n0) * (self.settings.total_samples
                                                        - p.samples)
+                at_most = bool(self.settings.target_error)  # it may stop sooner
             for name, est in self.current(["S", "T"]).items():
                 if name == "T":
                     errors[name] = f"{100 * est.error / abs(est.value):.2g}%"
                 else:
                     errors[name] = f"{est.error:.2g}"
-        self._bar.update(phase, done, total, rate, eta, errors)
+        self._bar.update(phase, done, total, rate, eta, errors, at_most)
+
+    def _equilibration_eta(self, now, done, total):
+        """(seconds left for the whole run, whether that is an upper bound), from the
+        wall time per strain of this session's equilibration so far: the rest of the
+        equilibration plus the measurement's strain (an upper bound with a target
+        error). During an "auto" equilibration, whose end is not known, the pair
+        (lower, upper): it may end at the next check, or run on to EQUILIBRATE_CAP."""
+        run = done - self._eq0
+        if run <= 0.0:
+            return None, False
+        per_strain = (now - self._session) / run
+        measure = per_strain * self.settings.strain
+        if total is None:
+            return (measure, measure + per_strain * max(EQUILIBRATE_CAP - done, 0.0)), False
+        return measure + per_strain * max(total - done, 0.0), bool(self.settings.target_error)
 
     def info(self):
         """The run counters and how equilibration and stopping went (JSON-able)."""

@@ -29,8 +29,15 @@ class Simulation:
         self._run = None
 
     @classmethod
-    def from_checkpoint(cls, scene, checkpoint, integrator=None, observables=None):
-        """A Simulation continuing bit for bit from ``sim.checkpoint()`` output."""
+    def from_checkpoint(cls, scene, checkpoint, integrator=None, observables=None,
+                        run=None):
+        """A Simulation continuing bit for bit from ``sim.checkpoint()`` output.
+
+        run: (settings, progress, out) of a ``Simulation.run`` to continue - a
+        ``granflow.run.RunSettings``, its ``RunProgress`` and the run file - as
+        ``granflow.load(path).simulation()`` passes them; ``observables`` are then the
+        run's, restored to their checkpoint.
+        """
         integrator = EventDriven() if integrator is None else integrator
         sim = cls.__new__(cls)
         sim.scene = scene
@@ -38,6 +45,10 @@ class Simulation:
         sim.engine = integrator.restore(scene, checkpoint)
         sim.observables = None if observables is None else list(observables)
         sim._run = None
+        if run is not None:
+            from .run import Run
+            settings, progress, out = run
+            sim._run = Run(sim, sim.observables, settings, progress, out=out)
         return sim
 
     def checkpoint(self):

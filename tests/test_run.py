@@ -5,6 +5,7 @@ not the physics (tests/test_observables.py does that).
 """
 
 import math
+import re
 
 import pytest
 
@@ -112,21 +113,24 @@ def test_without_shear_strain_is_time():
     assert math.isnan(res["energy_balance"].value)           # no shear work to balance
 
 
+class Tty:
+    """A stream that says whether it is a terminal and keeps what is written to it."""
+
+    def __init__(self, tty):
+        self.text, self.tty = "", tty
+
+    def isatty(self):
+        return self.tty
+
+    def write(self, s):
+        self.text += s
+
+    def flush(self):
+        pass
+
+
 def test_progress_line_only_on_a_terminal():
     from granflow.progress import ProgressBar
-
-    class Tty:
-        def __init__(self, tty):
-            self.text, self.tty = "", tty
-
-        def isatty(self):
-            return self.tty
-
-        def write(self, s):
-            self.text += s
-
-        def flush(self):
-            pass
 
     for tty in (True, False):
         out = Tty(tty)
@@ -139,3 +143,22 @@ def test_progress_line_only_on_a_terminal():
         else:
             assert out.text == ""
     assert ProgressBar(False, Tty(True)).enabled is False
+    bar = ProgressBar(True, out := Tty(True), interval=0.0)
+    bar.update("measuring", 5.0, 20.0, 1.5e5, 12.0, eta_at_most=True)
+    bar.update("equilibrating", 4.0, None, 1.5e5, (30.0, 3725.0))
+    assert "ETA <= 0:00:12" in out.text and "ETA 0:00:30-1:02:05" in out.text
+
+
+def test_equilibration_shows_the_time_left(monkeypatch):
+    """While "auto" equilibrates (its end unknown), the line gives the time left as
+    bounds: the measurement alone, and the equilibration run on to its cap."""
+    import sys
+    out = Tty(True)
+    monkeypatch.setattr(sys, "stderr", out)
+    scene, state = dumbbells(n=32)
+    gf.Simulation(scene, state).run(strain=1.0, equilibrate="auto", progress=True)
+    line = next(part for part in out.text.split("\r") if "equilibrating" in part)
+    lo, hi = re.search(r"ETA (\d+):(\d\d):(\d\d)-(\d+):(\d\d):(\d\d)", line).group(
+        0)[4:].split("-")
+    seconds = [sum(int(x) * f for x, f in zip(v.split(":"), (3600, 60, 1))) for v in (lo, hi)]
+    assert seconds[0] <= seconds[1]

@@ -102,7 +102,7 @@ def read_simulation(path):
     settings, progress) restored; ``sim.run()`` continues it, writing to ``path``."""
     from ..integrators import EventDriven
     from ..observables import from_dict as observable
-    from ..run import Run, RunProgress, RunSettings
+    from ..run import RunProgress, RunSettings
     from ..simulation import Simulation
 
     with open_run(path) as f:
@@ -118,9 +118,8 @@ def read_simulation(path):
         engine = _flat(ck["engine"])
         settings = RunSettings(**loads(f.attrs["settings"]))
         progress = RunProgress(**loads(ck.attrs["progress"]))
-    sim = Simulation.from_checkpoint(scene, engine, integrator, observables)
-    sim._run = Run(sim, observables, settings, progress, out=path)
-    return sim
+    return Simulation.from_checkpoint(scene, engine, integrator, observables,
+                                      run=(settings, progress, path))
 
 
 def stored_state(path):
