@@ -17,6 +17,7 @@ from ..errors import InelasticCollapse, ParameterError
 from . import event_loop as L
 from ..shapes.base import EARLIEST_CONTACT_WORK_COLS, no_earliest_contact
 from .base import CheckpointArrays, Integrator
+from .body_records import body_records
 from .event_queue import event_queue_arrays
 from ..codegen import specialised
 
@@ -176,7 +177,8 @@ class EventDrivenEngine(CheckpointArrays):
         self.sp = shape.params()
         self.rp = scene.rule.params()
         self.bp = boundary.params()
-        self.tloc = np.zeros(n)
+        self.pos, self.vel, self.ang, self.angv, self.tloc = body_records(
+            self.pos, self.vel, self.ang, self.angv, np.zeros(n))
         self.cnt = np.zeros(n, np.int64)
         self.band_x0 = np.zeros(int(ny))
         self.ev_t = np.full(n, np.inf)
@@ -302,6 +304,8 @@ class EventDrivenEngine(CheckpointArrays):
         """An engine continuing from ``checkpoint()`` output (bit for bit the same as
         the original: calendar, cells and clocks are restored, not re-predicted)."""
         engine = cls._from_arrays(integrator, scene, checkpoint)
+        engine.pos, engine.vel, engine.ang, engine.angv, engine.tloc = body_records(
+            engine.pos, engine.vel, engine.ang, engine.angv, engine.tloc)
         engine.sp = scene.shape.params()
         engine.rp = scene.rule.params()
         engine.bp = scene.boundary.params()

@@ -26,8 +26,9 @@ import math
 import numba as nb
 import numpy as np
 
+from .body_records import aligned_rows
+
 ARITY = 4
-ALIGN_BYTES = 64
 
 
 def queue_levels(n):
@@ -49,10 +50,7 @@ def event_queue_arrays(n):
     """(queue, qoff) for n bodies, ``queue`` starting on a 64-byte boundary (contents
     are set by ``queue_build``)."""
     qoff = queue_levels(n)
-    total = int(qoff[-1])
-    raw = np.empty((total + ALIGN_BYTES // 16, 2))
-    start = (-raw.ctypes.data % ALIGN_BYTES) // raw.itemsize // 2
-    return raw[start:start + total], qoff
+    return aligned_rows(int(qoff[-1]), 2), qoff
 
 
 @nb.njit(inline="always")

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..integrators.body_records import body_records
 from ..integrators.event_driven import (cell_geometry, cell_table, loop_for,
                                         overlapping_pairs, prepared_state)
 
@@ -19,7 +20,9 @@ def find_overlaps(scene, state, tol=None):
     fs = np.zeros(8)
     fs[1] = state.shear_offset
     loop = loop_for(scene, record=False)
-    cell, cmem, ccnt, _ = cell_table(loop, state.positions, geo, band_x0, capacity=1)
-    return overlapping_pairs(loop, scene.shape.params(), boundary.params(),
-                             state.positions, state.angles, cell, cmem, ccnt, geo, band_x0,
-                             fs, tol)
+    # the engine's layout of the bodies, so that the loop's compiled code is shared
+    pos, _, ang, _, _ = body_records(state.positions, state.velocities, state.angles,
+                                     state.angular_velocities, np.zeros(state.n))
+    cell, cmem, ccnt, _ = cell_table(loop, pos, geo, band_x0, capacity=1)
+    return overlapping_pairs(loop, scene.shape.params(), boundary.params(), pos, ang, cell,
+                             cmem, ccnt, geo, band_x0, fs, tol)

@@ -1,0 +1,65 @@
+"""CPU time per collision with the bodies in one 64-byte record each (the engine's
+layout, ``granflow.integrators.body_records``) against five separate contiguous
+arrays (pos, vel, tloc, ang, angv: granflow before the records).
+
+    python examples/body_records_cost.py [N] [disk|dumbbell]
+
+One simulation (elastic periodic disks, or sheared dumbbells L/D 1 at e = 0.8; area
+fraction 0.5) after an untimed stretch; then six rounds, each advancing a chunk with
+the arrays as separate copies and a chunk with them as records (the engine's arrays
+are swapped between chunks; both layouts compiled beforehand). Chunks are long
+enough (about 1.7e5 collisions at N = 1e6) that the re-base at the end of each call,
+a pass over all bodies, is a small part of them.
+"""
+
+import sys
+import time
+
+import numpy as np
+
+import granflow as gf
+from granflow.integrators.body_records import body_records
+
+NAMES = ("pos", "vel", "ang", "angv", "tloc")
+
+
+def main(n=10_000, case="disk"):
+    if case == "disk":
+        scene = gf.Scene(gf.Disk(), gf.NormalRestitution(1.0), gf.Periodic())
+    else:
+        scene = gf.Scene(gf.FusedDisks.dumbbell(1.0), gf.NormalRestitution(0.8),
+                         gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, n, 0.5, seed=1))
+    engine = sim.engine
+    sim.advance(0.5 if n >= 100_000 else 2.0, record=False)
+
+    def as_records():
+        for name, view in zip(NAMES, body_records(*(getattr(engine, k) for k in NAMES))):
+            setattr(engine, name, view)
+
+    def as_arrays():
+        for name in NAMES:
+            setattr(engine, name, np.ascontiguousarray(getattr(engine, name)))
+
+    dt = 0.05 if n >= 1_000_000 else 2000.0 / n * (1.0 if case == "disk" else 0.5)
+    layouts = {"separate arrays": as_arrays, "records": as_records}
+    for use in layouts.values():  # compile both layouts
+        use()
+        sim.advance(dt / 10, record=False)
+    cost = {name: [] for name in layouts}
+    for _ in range(6):
+        for name, use in layouts.items():
+            use()
+            c0 = sim.counters["collisions"]
+            t0 = time.process_time()
+            sim.advance(dt, record=False)
+            t1 = time.process_time()
+            cost[name].append((t1 - t0) / (sim.counters["collisions"] - c0) * 1e6)
+    for name, values in cost.items():
+        print(f"{case} N={n} {name}: us per collision min {min(values):.3f}, all "
+              + " ".join(f"{v:.2f}" for v in values))
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 10_000,
+         sys.argv[2] if len(sys.argv) > 2 else "disk")

@@ -1,0 +1,40 @@
+"""The bodies' kinematic state as one 64-byte record per body.
+
+The event loop reads a neighbour's position, velocity, clock, angle and spin together;
+in one row [x, y, vx, vy, t_local, angle, spin, unused] of a (n, 8) array starting on
+a 64-byte boundary they are one cache line instead of five. The loop still takes the
+arrays ``pos`` (n, 2), ``vel`` (n, 2), ``ang``, ``angv``, ``tloc`` (n,): they are views
+of the record (strided numpy arrays, which numba compiles like any other).
+Measured with ``python examples/body_records_cost.py N case`` (CPU us per collision,
+smallest of six alternating chunks, separate arrays -> records; two runs each, the
+first with its forerunner script): elastic periodic disks N = 1e4 1.03 -> 0.97 and
+1.11 -> 1.05, N = 1e6 3.42 -> 3.16 and 3.59 -> 3.48; sheared dumbbells N = 1e4 within
+the noise (3.71 / 3.54 / 3.30 -> 3.83 / 3.21 / 3.19, three runs).
+"""
+
+import numpy as np
+
+RECORD_COLUMNS = 8
+ALIGN_BYTES = 64
+
+
+def aligned_rows(rows, cols):
+    """An uninitialised float64 array (rows, cols) whose data starts on a 64-byte
+    boundary (numpy only guarantees 16)."""
+    per_line = ALIGN_BYTES // 8
+    raw = np.empty(rows * cols + per_line)
+    start = (-raw.ctypes.data % ALIGN_BYTES) // 8
+    return raw[start:start + rows * cols].reshape(rows, cols)
+
+
+def body_records(pos, vel, ang, angv, tloc):
+    """(pos, vel, ang, angv, tloc) copied into one record per body, as views of it."""
+    n = len(pos)
+    rec = aligned_rows(n, RECORD_COLUMNS)
+    rec[:, 0:2] = pos
+    rec[:, 2:4] = vel
+    rec[:, 4] = tloc
+    rec[:, 5] = ang
+    rec[:, 6] = angv
+    rec[:, 7] = 0.0
+    return rec[:, 0:2], rec[:, 2:4], rec[:, 5], rec[:, 6], rec[:, 4]
