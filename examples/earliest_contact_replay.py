@@ -18,7 +18,9 @@ pairs, min over the pairs), with the horizon t_max
 * ``inf``: a full re-prediction (after a collision, a stale candidate or a re-base);
 * ``own``: the body's own earliest contact (found beforehand by brute force), i.e. the
   horizon is already the answer (as when a crossing rescans with a good candidate);
-* ``0.05``: a fixed horizon of 0.05 time units.
+* ``0.25`` and ``0.05``: a fixed horizon of that many time units (0.25 is the mean
+  horizon of the engine's searches under shear: they end at the next re-base, every
+  half time unit).
 (a) the sorted loop: take the row of smallest t_in, stop once t_in > best, else one
 single-kernel call up to best, swap-remove the row (``predict_collisions``);
 (b) ``fused_earliest_contact`` over all rows at once.
@@ -186,7 +188,7 @@ def main():
     runs = {m: replay(m) for m in (COPY, SORTED, BATCHED)}
     counts = {m: replay(m, count=True) for m in (SORTED, BATCHED)}
     for label, t_max in (("inf", np.full(n, np.inf)), ("own", own),
-                         ("0.05", np.full(n, 0.05))):
+                         ("0.25", np.full(n, 0.25)), ("0.05", np.full(n, 0.05))):
         res = {}
         for m in (SORTED, BATCHED):
             res[m] = np.zeros((n, 4))

@@ -6,10 +6,9 @@ a 64-byte boundary they are one cache line instead of five. The loop still takes
 arrays ``pos`` (n, 2), ``vel`` (n, 2), ``ang``, ``angv``, ``tloc`` (n,): they are views
 of the record (strided numpy arrays, which numba compiles like any other).
 Measured with ``python examples/body_records_cost.py N case`` (CPU us per collision,
-smallest of six alternating chunks, separate arrays -> records; two runs each, the
-first with its forerunner script): elastic periodic disks N = 1e4 1.03 -> 0.97 and
-1.11 -> 1.05, N = 1e6 3.42 -> 3.16 and 3.59 -> 3.48; sheared dumbbells N = 1e4 within
-the noise (3.71 / 3.54 / 3.30 -> 3.83 / 3.21 / 3.19, three runs).
+smallest of six alternating chunks, separate arrays -> records): elastic periodic
+disks N = 1e4 1.11 -> 1.05 and 1.135 -> 1.098, N = 1e6 3.59 -> 3.48; sheared dumbbells
+N = 1e4 within the noise (3.71 / 3.54 / 3.30 -> 3.83 / 3.21 / 3.19, three runs).
 """
 
 import numpy as np

@@ -29,8 +29,8 @@ HEADER = 4  # k, mass, inertia, bounding radius
 # The two search kernels may fuse multiplications and additions (FMA: one rounding
 # instead of two; no reassociation, no finite-math assumptions). Both are compiled
 # alike, so the batched search still equals the single one bit for bit
-# (tests/test_earliest_contact.py, and a 3000-example hunt); the replay of
-# examples/earliest_contact_replay.py runs 5 % faster.
+# (tests/test_earliest_contact.py, and a 3000-example hunt). A few per cent faster
+# (docs/performance.md, session 4: within the noise of separate processes).
 SEARCH_FASTMATH = {"contract"}
 
 
@@ -148,8 +148,8 @@ def _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, t, hi, f2, vmax
                 else:
                     # every pair's step is solved for: the pairs are independent, so the
                     # square roots and divisions overlap (skipping pairs whose bound is
-                    # still positive at the smallest step so far chains them: the replay
-                    # of examples/earliest_contact_replay.py ran 6 % slower)
+                    # still positive at the smallest step so far chains them; a few per
+                    # cent, docs/performance.md, session 4)
                     step = min(step, safe_step(f, fp, f2))
         t += step
     return t, LEFT, n
