@@ -26,12 +26,6 @@ from .disk_pair import (APPROACH_TOL, F_TOL, pair_gap, safe_step, translating_ro
 from .disk_union import union_moments
 
 HEADER = 4  # k, mass, inertia, bounding radius
-# The two search kernels may fuse multiplications and additions (FMA: one rounding
-# instead of two; no reassociation, no finite-math assumptions). Both are compiled
-# alike, so the batched search still equals the single one bit for bit
-# (tests/test_earliest_contact.py, and a 3000-example hunt). A few per cent faster
-# (docs/performance.md, session 4: within the noise of separate processes).
-SEARCH_FASTMATH = {"contract"}
 
 
 @nb.njit(inline="always")
@@ -155,7 +149,7 @@ def _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, t, hi, f2, vmax
     return t, LEFT, n
 
 
-@nb.njit(fastmath=SEARCH_FASTMATH)
+@nb.njit
 def fused_time_to_contact(pa, pb, rx, ry, vx, vy, tha, wa, thb, wb, t_max):
     """Earliest contact time of two rigid disk unions (Shape kernel contract).
 
@@ -215,7 +209,7 @@ RESOLVED = 2.0
 OUT = 3.0
 
 
-@nb.njit(fastmath=SEARCH_FASTMATH)
+@nb.njit
 def fused_earliest_contact(pa, pb, tha, wa, cand, n_cand, t_max, work):
     """The candidate that touches body a first, and when (batched time_to_contact).
 
