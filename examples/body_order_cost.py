@@ -9,11 +9,11 @@ timed with ``time.process_time``. docs/performance.md quotes its numbers.
 """
 
 import sys
-import time
 
 import numpy as np
 
 import granflow as gf
+from granflow.bench import cpu_us_per_collision
 
 
 def us_per_collision(scene, state, label, n):
@@ -21,10 +21,7 @@ def us_per_collision(scene, state, label, n):
     sim.advance(0.1, record=False)
     per = []
     for _ in range(3):
-        c0 = sim.counters["collisions"]
-        t0 = time.process_time()
-        sim.advance(0.3e6 / n, record=False)
-        per.append((time.process_time() - t0) / (sim.counters["collisions"] - c0) * 1e6)
+        per.append(cpu_us_per_collision(sim, 0.3e6 / n))
     print(label, "us/collision", [round(p, 3) for p in per], flush=True)
     return sim.state
 

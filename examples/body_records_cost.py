@@ -13,11 +13,11 @@ a pass over all bodies, is a small part of them.
 """
 
 import sys
-import time
 
 import numpy as np
 
 import granflow as gf
+from granflow.bench import cpu_us_per_collision
 from granflow.integrators.body_records import body_records
 
 NAMES = ("pos", "vel", "ang", "angv", "tloc")
@@ -50,11 +50,7 @@ def main(n=10_000, case="disk"):
     for _ in range(6):
         for name, use in layouts.items():
             use()
-            c0 = sim.counters["collisions"]
-            t0 = time.process_time()
-            sim.advance(dt, record=False)
-            t1 = time.process_time()
-            cost[name].append((t1 - t0) / (sim.counters["collisions"] - c0) * 1e6)
+            cost[name].append(cpu_us_per_collision(sim, dt))
     for name, values in cost.items():
         print(f"{case} N={n} {name}: us per collision min {min(values):.3f}, all "
               + " ".join(f"{v:.2f}" for v in values))

@@ -12,9 +12,9 @@ each checkout, a few seconds apart (docs/performance.md).
 """
 
 import sys
-import time
 
 import granflow as gf
+from granflow.bench import cpu_us_per_collision
 
 
 def scene(case):
@@ -35,10 +35,7 @@ def main(cases, n):
         sim.advance(2.0, record=False)
         per = []
         for _ in range(8):
-            c0 = sim.counters["collisions"]
-            t0 = time.process_time()
-            sim.advance(0.3 * 1e4 / n, record=False)
-            per.append((time.process_time() - t0) / (sim.counters["collisions"] - c0) * 1e6)
+            per.append(cpu_us_per_collision(sim, 0.3 * 1e4 / n))
         per.sort()
         print(f"{case} N={n} us/collision min {per[0]:.3f} median {per[4]:.3f}", flush=True)
 

@@ -143,6 +143,17 @@ def _advance_for(sim, seconds, record, on_log=None):
     return wall, sim_time
 
 
+def cpu_us_per_collision(sim, duration):
+    """Advance ``sim`` by ``duration`` (``record=False``) and return the CPU time it took
+    per collision, in microseconds: what the A/B scripts in examples/ compare (CPU
+    time, since other jobs on a shared machine disturb wall time more)."""
+    collisions = sim.counters["collisions"]
+    start = time.process_time()
+    sim.advance(duration, record=False)
+    spent = time.process_time() - start
+    return spent / max(1, sim.counters["collisions"] - collisions) * 1e6
+
+
 def _virial_z(sim, seconds):
     """Z = 1 + sum(separation . impulse) / (2 N T t) over a recorded segment (2D)."""
     n = sim.state.n

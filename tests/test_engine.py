@@ -243,3 +243,23 @@ def test_the_event_loop_is_compiled_without_reference_counting():
            and f.py_func.__module__ == loop.__name__]
     assert {"run", "predict_collisions", "collide", "cross"} <= {f.__name__ for f in own}
     assert all(f.targetoptions.get("_nrt") is False for f in own)
+
+
+def test_prefetching_changes_no_trajectory():
+    """The loop variant that prefetches the next event's data (used for large systems,
+    PREFETCH_MIN_BODIES) only hints loads: it runs the same collisions to the last bit,
+    here for sheared disks (cell crossings through sliding bands, image rows) and in a
+    small box (stencil cells wrapping around it)."""
+    from granflow.integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
+    scene = _scene(gf.Disk(), 0.8, gf.LeesEdwards(1.0))
+    for n in (400, 40):
+        assert n < PREFETCH_MIN_BODIES
+        state = gf.initial_state(scene, n, 0.5, seed=6)
+        plain, hinted = gf.Simulation(scene, state), gf.Simulation(scene, state)
+        hinted.engine.loops[True] = loop_for(scene, True, prefetch=True)
+        first, second = plain.advance(3.0), hinted.advance(3.0)
+        assert hinted.engine.loops[True].PREFETCH and not plain.engine.loops[True].PREFETCH
+        assert len(first) > 100 * n / 40
+        np.testing.assert_array_equal(first.time, second.time)
+        np.testing.assert_array_equal(first.impulse, second.impulse)
+        np.testing.assert_array_equal(plain.state.velocities, hinted.state.velocities)

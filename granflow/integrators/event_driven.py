@@ -24,13 +24,19 @@ from ..codegen import specialised
 OVERLAP_TOL = 1e-9  # relative to the interaction range: deeper overlaps are errors
 MIN_CELLS = 3  # cells across the box in each direction, at least
 REBASE_DRIFT = 0.5  # cells adjacent bands slide past each other per re-base period
+# bodies from which the loop prefetches the next event's data (event_loop.py): with
+# everything in cache it only costs (+30 % per collision at N = 1e3, +10 % at 1e4),
+# at 3e4 it breaks even, at 1e5 and 1e6 it saves 30-37 % for disks and 8 % for sheared
+# dumbbells at 1e5 (python examples/prefetch_cost.py N case; docs/performance.md)
+PREFETCH_MIN_BODIES = 50_000
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",
                       "ccnt", "slot", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
                       "cr_kind", "lastc", "burst", "fs", "ic")
 
 
-def loop_for(scene, record):
-    """The compiled event loop module for this scene's component types."""
+def loop_for(scene, record, prefetch=False):
+    """The compiled event loop module for this scene's component types (``prefetch``:
+    the variant that prefetches the next event's data, for large systems)."""
     shape, rule, boundary = scene.shape, scene.rule, scene.boundary
     sk, rk, bk = shape.kernels(), rule.kernels(), boundary.kernels()
     batched = getattr(sk, "earliest_contact", None)
@@ -40,7 +46,7 @@ def loop_for(scene, record):
                "shape_earliest_contact": batched or no_earliest_contact}
     flags = {"SHEARED": boundary.sheared, "ROTATING": type(shape).rotating,
              "DISSIPATIVE": rule.dissipative, "RECORD": bool(record),
-             "BATCHED": batched is not None}
+             "BATCHED": batched is not None, "PREFETCH": bool(prefetch)}
     return specialised("integrators/event_loop.py", kernels, flags)
 
 
@@ -229,7 +235,8 @@ class EventDrivenEngine(CheckpointArrays):
 
     def _loop(self, record):
         if record not in self.loops:
-            self.loops[record] = loop_for(self.scene, record)
+            self.loops[record] = loop_for(self.scene, record,
+                                          prefetch=len(self.tloc) >= PREFETCH_MIN_BODIES)
         return self.loops[record]
 
     def overlapping_pairs(self, tol=None):

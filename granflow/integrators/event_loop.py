@@ -35,6 +35,13 @@ re-based, so they stay small):
   that is found not approaching (g . n >= 0) exchanges no impulse.
 * Inelastic collapse: a body with more than ``collapse_count`` consecutive collisions
   each less than ``collapse_dt`` after its previous one stops the loop (status 2).
+* Prefetching (PREFETCH, systems much larger than the cache, where the loop waits on
+  chains of dependent loads): the body of the next event is probably the calendar's
+  runner-up now. Its record, entries and calendar path are prefetched when an event
+  starts; its partner's and the member rows of the cells it will scan once this
+  event's predictions begin (the entries have arrived); the records of those members,
+  and the rows of its partner's cells, when it comes up. Only loads are hinted:
+  trajectories are bit for bit those without it (examples/prefetch_cost.py).
 
 Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 """
@@ -45,9 +52,11 @@ import math
 import numba as nb
 
 from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
-from granflow.integrators.event_queue import queue_build, queue_root, queue_update
+from granflow.integrators.event_queue import (queue_build, queue_path_lines, queue_root,
+                                              queue_runner_up, queue_update)
 from granflow.integrators.periodic_index import (image_multiple, nearest_image,
                                                   neighbour_band, wrap_index)
+from granflow.integrators.prefetch import prefetch
 
 # --- SPECIALISATION BEGIN ---
 from granflow.shapes.disk import disk_time_to_contact as shape_time_to_contact
@@ -62,6 +71,7 @@ SHEARED = False
 ROTATING = False
 DISSIPATIVE = False
 RECORD = True
+PREFETCH = False
 # --- SPECIALISATION END ---
 
 # Every function of the loop is compiled without numba's reference counting: with it,
@@ -76,6 +86,7 @@ CELL_MARGIN = 1e-9  # extra reach (in cells) of the windows searched in sliding 
 SCAN_ALL = 0
 SCAN_RIGHT = 1
 SCAN_LEFT = 2
+QUEUE_PREFETCH_LEVELS = 6  # calendar levels above the leaves prefetched (the rest stay cached)
 N_CAND = 64  # rows of the candidate buffer of predict_collisions (more are searched at once)
 CAND_COLS = 9
 
@@ -133,6 +144,16 @@ def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
     fmax = f1 if f0 < f1 else f0
     return (int(math.floor(a - 2 + fmin - CELL_MARGIN)) + 1,
             int(math.ceil(a + 2 + fmax + CELL_MARGIN)) - 1)
+
+
+@jit(inline="always")
+def stencil_columns(geo, band_x0, fs, a, b, bb, ky, db, t):
+    """First and last cell (unwrapped) of band bb (db = -1, 0, 1 bands from b, seen
+    through image row ky) that the full prediction of a body in cell a of band b at
+    time t scans: a - 1 .. a + 1, or in a sliding band its window up to the re-base."""
+    if SHEARED and db != 0:
+        return sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, fs[F_REBASE])
+    return a - 1, a + 1
 
 
 @jit
@@ -305,10 +326,7 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
     n_cand = 0
     for db in range(-1, 2):
         bb, ky = neighbour_band(b, db, ny)
-        c_lo = a - 1
-        c_hi = a + 1
-        if SHEARED and db != 0:
-            c_lo, c_hi = sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, fs[F_REBASE])
+        c_lo, c_hi = stencil_columns(geo, band_x0, fs, a, b, bb, ky, db, t)
         if columns == SCAN_RIGHT:
             c_lo = c_hi
         elif columns == SCAN_LEFT:
@@ -649,6 +667,63 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
                     cand, work)
 
 
+@jit(inline="always")
+def prefetch_calendar_path(r, queue, qoff):
+    """Prefetch the calendar entries ``queue_update(r)`` reads below the top levels
+    (which stay in cache)."""
+    for level in range(1, min(len(qoff) - 1, QUEUE_PREFETCH_LEVELS + 1)):
+        prefetch(queue, queue_path_lines(qoff, r, level))
+
+
+@jit(inline="always")
+def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, queue, qoff):
+    """Prefetch stage 1 for body r: its record, event entries and calendar path."""
+    prefetch(pos, r)
+    prefetch(cell, r)
+    prefetch(ev_t, r)
+    prefetch(ev_j, r)
+    prefetch(ev_cnt, r)
+    prefetch(cr_t, r)
+    prefetch(queue, r)
+    prefetch_calendar_path(r, queue, qoff)
+
+
+@jit(inline="always")
+def prefetch_stencil(r, t, pos, cell, cmem, ccnt, geo, band_x0, fs, members):
+    """Prefetch the member rows of the cells a full prediction of body r at time t (or
+    later in the re-base period) scans, or with ``members`` (the rows arrived) the
+    records of their members."""
+    nx = int(geo[2])
+    ny = int(geo[3])
+    c = cell[r]
+    b = c // nx
+    a = c - b * nx
+    for db in range(-1, 2):
+        bb, ky = neighbour_band(b, db, ny)
+        c_lo, c_hi = stencil_columns(geo, band_x0, fs, a, b, bb, ky, db, t)
+        for cc in range(c_lo, c_hi + 1):
+            cj = bb * nx + wrap_index(cc, nx)
+            if members:
+                for member in range(ccnt[cj]):
+                    prefetch(pos, cmem[cj, member])
+            else:
+                prefetch(cmem, cj)
+                prefetch(ccnt, cj)
+
+
+@jit(inline="always")
+def prefetch_cells(r, t, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j, queue, qoff):
+    """Prefetch stage 2 for body r (stage 1 arrived): its candidate partner's record,
+    counter, cell and calendar path, and the member rows of r's stencil."""
+    j = ev_j[r]
+    prefetch(pos, j)
+    prefetch(cnt, j)
+    prefetch(cell, j)
+    prefetch(queue, j)
+    prefetch_calendar_path(j, queue, qoff)
+    prefetch_stencil(r, t, pos, cell, cmem, ccnt, geo, band_x0, fs, False)
+
+
 @jit
 def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
         band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, burst,
@@ -660,6 +735,10 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         if RECORD and ic[I_LOG] >= log_cap:
             return 1
         i, te = queue_root(queue, qoff)
+        if PREFETCH:
+            # stage 3 for this event's body, and the cell rows of its partner's stencil
+            prefetch_stencil(i, te, pos, cell, cmem, ccnt, geo, band_x0, fs, True)
+            prefetch_stencil(ev_j[i], te, pos, cell, cmem, ccnt, geo, band_x0, fs, False)
         t_rb = fs[F_REBASE]
         if t_rb < te and t_rb < t_stop:
             rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
@@ -672,6 +751,11 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             break
         fs[F_T] = te
         ic[I_EVENTS] += 1
+        nxt = -1
+        if PREFETCH:
+            nxt = queue_runner_up(queue, qoff)
+            if nxt >= 0:
+                prefetch_entries(nxt, pos, cell, ev_t, ev_j, ev_cnt, cr_t, queue, qoff)
         if cr_t[i] <= ev_t[i]:
             ic[I_CROSS] += 1
             kind = cr_kind[i]
@@ -679,6 +763,9 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
                   band_x0, fs, ev_t, cr_kind)
             columns = SCAN_RIGHT if kind == 0 else (SCAN_LEFT if kind == 1 else SCAN_ALL)
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
+            if PREFETCH and nxt >= 0:
+                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j,
+                               queue, qoff)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
                                cand, work)
@@ -688,6 +775,9 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         if cnt[j] != ev_cnt[i]:
             ic[I_STALE] += 1
             ev_t[i] = INF
+            if PREFETCH and nxt >= 0:
+                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j,
+                               queue, qoff)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand, work)
@@ -699,6 +789,9 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         for b in (i, j):
             ev_t[b] = INF
             predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
+        if PREFETCH and nxt >= 0:
+            prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j, queue,
+                           qoff)
         for b in (i, j):
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,

@@ -61,6 +61,37 @@ def queue_root(queue, qoff):
 
 
 @nb.njit(inline="always")
+def queue_runner_up(queue, qoff):
+    """A likely body of the event after the root's, or -1: the smallest entry other
+    than the root's body among the children of the two nodes below the root on its
+    body's path (the true runner-up is there unless it is deeper on that path). A
+    hint (for prefetching), read from the top two levels, which stay in cache."""
+    top = len(qoff) - 2
+    winner = queue[qoff[top], 1]
+    key = math.inf
+    body = -1.0
+    node = 0
+    for level in range(top - 1, max(top - 3, -1), -1):
+        first = qoff[level] + ARITY * node
+        path = 0
+        for c in range(ARITY):
+            if queue[first + c, 1] == winner:
+                path = c
+            elif queue[first + c, 0] < key:
+                key = queue[first + c, 0]
+                body = queue[first + c, 1]
+        node = ARITY * node + path
+    return int(body)
+
+
+@nb.njit(inline="always")
+def queue_path_lines(qoff, i, level):
+    """Row of ``queue`` where the children of body i's ancestor at ``level`` (>= 1)
+    start: the cache line ``queue_update(i)`` reads at that level."""
+    return qoff[level - 1] + ARITY * (i >> (2 * level))
+
+
+@nb.njit(inline="always")
 def _key(ev_t, cr_t, i):
     a = ev_t[i]
     b = cr_t[i]
@@ -88,7 +119,7 @@ def queue_update(queue, qoff, ev_t, cr_t, i):
     idx = i
     for level in range(1, len(qoff) - 1):
         p = idx >> 2
-        key, body = _smallest_child(queue, qoff[level - 1] + ARITY * p)
+        key, body = _smallest_child(queue, queue_path_lines(qoff, i, level))
         node = qoff[level] + p
         if queue[node, 0] == key and queue[node, 1] == body:
             return
