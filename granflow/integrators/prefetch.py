@@ -38,7 +38,10 @@ def prefetch(typingctx, arr, i):
         byte_ptr = builder.bitcast(ptr, ir.IntType(8).as_pointer())
         i32 = ir.IntType(32)
         fnty = ir.FunctionType(ir.VoidType(), [byte_ptr.type, i32, i32, i32])
-        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+        # the overloaded name mangles the pointer type ("p0i8" with typed pointers, which
+        # LLVM versions with opaque pointers upgrade on reading)
+        fn = cgutils.get_or_insert_function(builder.module, fnty,
+                                            "llvm.prefetch." + byte_ptr.type.intrinsic_name)
         builder.call(fn, [byte_ptr, i32(_READ), i32(_KEEP_IN_ALL_LEVELS), i32(_DATA_CACHE)])
         return context.get_dummy_value()
 
