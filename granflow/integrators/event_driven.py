@@ -26,8 +26,8 @@ MIN_CELLS = 3  # cells across the box in each direction, at least
 REBASE_DRIFT = 0.5  # cells adjacent bands slide past each other per re-base period
 # bodies from which the loop prefetches the next event's data (event_loop.py): with
 # everything in cache it only costs (+30 % per collision at N = 1e3, +10 % at 1e4),
-# at 3e4 it breaks even, at 1e5 and 1e6 it saves 30-37 % for disks and 8 % for sheared
-# dumbbells at 1e5 (python examples/prefetch_cost.py N case; docs/performance.md)
+# at 3e4 it breaks even; it saves 27 % (1e5) and 33 % (1e6) for periodic disks, 8 % for
+# sheared dumbbells at 1e5 (python examples/prefetch_cost.py N case; docs/performance.md)
 PREFETCH_MIN_BODIES = 50_000
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",
                       "ccnt", "slot", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",

@@ -670,7 +670,7 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
 @jit(inline="always")
 def prefetch_calendar_path(r, queue, qoff):
     """Prefetch the calendar entries ``queue_update(r)`` reads below the top levels
-    (which stay in cache)."""
+    (which stay in cache), from r's own leaf (level 1's line) up."""
     for level in range(1, min(len(qoff) - 1, QUEUE_PREFETCH_LEVELS + 1)):
         prefetch(queue, queue_path_lines(qoff, r, level))
 
@@ -684,7 +684,6 @@ def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, queue, qoff):
     prefetch(ev_j, r)
     prefetch(ev_cnt, r)
     prefetch(cr_t, r)
-    prefetch(queue, r)
     prefetch_calendar_path(r, queue, qoff)
 
 
@@ -719,7 +718,6 @@ def prefetch_cells(r, t, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j, que
     prefetch(pos, j)
     prefetch(cnt, j)
     prefetch(cell, j)
-    prefetch(queue, j)
     prefetch_calendar_path(j, queue, qoff)
     prefetch_stencil(r, t, pos, cell, cmem, ccnt, geo, band_x0, fs, False)
 
