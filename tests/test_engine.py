@@ -186,6 +186,23 @@ def test_checkpoint_restart_is_bit_for_bit():
     np.testing.assert_array_equal(sim.state.positions, again.state.positions)
 
 
+def test_large_systems_keep_event_records_across_checkpoints():
+    """From PREFETCH_MIN_BODIES bodies the event entries are views of one record per body
+    (event_records.py), in a new engine and in one restored from a checkpoint, which
+    then continues bit for bit."""
+    from granflow.integrators.event_driven import PREFETCH_MIN_BODIES
+    scene = _scene(gf.Disk(), 0.8, gf.LeesEdwards(1.0))
+    sim = gf.Simulation(scene, gf.initial_state(scene, PREFETCH_MIN_BODIES, 0.5, seed=2))
+    sim.advance(0.5)
+    again = gf.Simulation.from_checkpoint(scene, sim.checkpoint())
+    for engine in (sim.engine, again.engine):
+        assert np.may_share_memory(engine.ev_t, engine.burst)  # one block of memory
+    first, second = sim.advance(0.1), again.advance(0.1)
+    assert len(first) > PREFETCH_MIN_BODIES / 10
+    np.testing.assert_array_equal(first.time, second.time)
+    np.testing.assert_array_equal(first.impulse, second.impulse)
+
+
 def test_checkpoint_from_another_scene_is_refused():
     scene = gf.Scene(gf.FusedDisks.dumbbell(1.0), gf.NormalRestitution(0.8),
                      gf.LeesEdwards(1.0))
@@ -246,10 +263,11 @@ def test_the_event_loop_is_compiled_without_reference_counting():
 
 
 def test_prefetching_changes_no_trajectory():
-    """The loop variant that prefetches the next event's data (used for large systems,
-    PREFETCH_MIN_BODIES) only hints loads: it runs the same collisions to the last bit,
-    here for sheared disks (cell crossings through sliding bands, image rows) and in a
-    small box (stencil cells wrapping around it)."""
+    """Large systems (PREFETCH_MIN_BODIES) run the loop variant that prefetches the next
+    event's data, with the event entries in one record per body: hints and layout
+    change no value, the same collisions run to the last bit, here for sheared disks
+    (cell crossings through sliding bands, image rows) and in a small box (stencil
+    cells wrapping around it)."""
     from granflow.integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
     scene = _scene(gf.Disk(), 0.8, gf.LeesEdwards(1.0))
     for n in (400, 40):
@@ -257,6 +275,8 @@ def test_prefetching_changes_no_trajectory():
         state = gf.initial_state(scene, n, 0.5, seed=6)
         plain, hinted = gf.Simulation(scene, state), gf.Simulation(scene, state)
         hinted.engine.loops[True] = loop_for(scene, True, prefetch=True)
+        hinted.engine._lay_out_events(True)
+        assert hinted.engine.ev_t.strides != plain.engine.ev_t.strides
         first, second = plain.advance(3.0), hinted.advance(3.0)
         assert hinted.engine.loops[True].PREFETCH and not plain.engine.loops[True].PREFETCH
         assert len(first) > 100 * n / 40

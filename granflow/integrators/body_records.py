@@ -5,7 +5,7 @@ in one row [x, y, vx, vy, t_local, angle, spin, unused] of a (n, 8) array starti
 a 64-byte boundary they are one cache line instead of five. The loop still takes the
 arrays ``pos`` (n, 2), ``vel`` (n, 2), ``ang``, ``angv``, ``tloc`` (n,): they are views
 of the record (strided numpy arrays, which numba compiles like any other).
-Measured with ``python examples/body_records_cost.py N case`` (CPU us per collision,
+Measured with ``python examples/records_cost.py N case`` (CPU us per collision,
 smallest of six alternating chunks, separate arrays -> records): elastic periodic
 disks N = 1e4 1.11 -> 1.05 and 1.135 -> 1.098, N = 1e6 3.59 -> 3.48; sheared dumbbells
 N = 1e4 within the noise (3.71 / 3.54 / 3.30 -> 3.83 / 3.21 / 3.19, three runs).

@@ -18,6 +18,7 @@ from . import event_loop as L
 from ..shapes.base import EARLIEST_CONTACT_WORK_COLS, no_earliest_contact
 from .base import CheckpointArrays, Integrator
 from .body_records import body_records
+from .event_records import EVENT_FIELDS, event_records
 from .event_queue import event_queue_arrays
 from ..codegen import specialised
 
@@ -27,7 +28,8 @@ REBASE_DRIFT = 0.5  # cells adjacent bands slide past each other per re-base per
 # bodies from which the loop prefetches the next event's data (event_loop.py): with
 # everything in cache it only costs (+30 % per collision at N = 1e3, +10 % at 1e4),
 # at 3e4 it breaks even; it saves 27 % (1e5) and 33 % (1e6) for periodic disks, 8 % for
-# sheared dumbbells at 1e5 (python examples/prefetch_cost.py N case; docs/performance.md)
+# sheared dumbbells at 1e5 (python examples/prefetch_cost.py N case; docs/performance.md).
+# From here on the event entries are also kept in one record per body (event_records.py)
 PREFETCH_MIN_BODIES = 50_000
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",
                       "ccnt", "slot", "band_x0", "ev_t", "ev_j", "ev_cnt", "ev_ky", "cr_t",
@@ -221,12 +223,22 @@ class EventDrivenEngine(CheckpointArrays):
         loop = self._loop(record=False)
         self.cell, self.cmem, self.ccnt, self.slot = cell_table(
             loop, self.pos, self.geo, self.band_x0, cell_capacity(shape, self.geo))
+        self._lay_out_events(n >= PREFETCH_MIN_BODIES)
         self._refuse_overlaps()
         loop.predict_all(0.0, self.sp, self.bp, self.pos, self.vel, self.ang, self.angv,
                          self.tloc, self.cnt, self.cell, self.cmem, self.ccnt, self.geo,
                          self.band_x0, self.fs, self.ev_t, self.ev_j, self.ev_cnt,
                          self.ev_ky, self.cr_t, self.cr_kind, self.queue, self.qoff,
                          self.cand, self.work)
+
+    def _lay_out_events(self, records):
+        """With ``records`` (systems that prefetch), the event arrays become views of
+        one record per body (``event_records.py``); the values are kept."""
+        if records:
+            views = event_records(len(self.tloc),
+                                  **{name: getattr(self, name) for name in EVENT_FIELDS})
+            for name, view in views.items():
+                setattr(self, name, view)
 
     def _scratch(self):
         """Scratch arrays of predict_collisions (candidate rows, batched search)."""
@@ -313,6 +325,7 @@ class EventDrivenEngine(CheckpointArrays):
         engine = cls._from_arrays(integrator, scene, checkpoint)
         engine.pos, engine.vel, engine.ang, engine.angv, engine.tloc = body_records(
             engine.pos, engine.vel, engine.ang, engine.angv, engine.tloc)
+        engine._lay_out_events(len(engine.tloc) >= PREFETCH_MIN_BODIES)
         engine.sp = scene.shape.params()
         engine.rp = scene.rule.params()
         engine.bp = scene.boundary.params()

@@ -40,8 +40,10 @@ re-based, so they stay small):
   runner-up now. Its record, entries and calendar path are prefetched when an event
   starts; its partner's and the member rows of the cells it will scan once this
   event's predictions begin (the entries have arrived); the records of those members,
-  and the rows of its partner's cells, when it comes up. Only loads are hinted:
-  trajectories are bit for bit those without it (examples/prefetch_cost.py).
+  and the rows of its partner's cells, when it comes up. If its event is a crossing,
+  the cells are those around the cell it enters. Only loads are hinted: trajectories
+  are bit for bit those without it (examples/prefetch_cost.py). Such systems also keep
+  their event entries in one record per body (event_records.py).
 
 Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 """
@@ -676,25 +678,48 @@ def prefetch_calendar_path(r, queue, qoff):
 
 
 @jit(inline="always")
-def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, queue, qoff):
-    """Prefetch stage 1 for body r: its record, event entries and calendar path."""
+def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, queue, qoff):
+    """Prefetch stage 1 for body r: its record, event entries and calendar path (with
+    event records, event_records.py, the entries are one line: the rest hit it)."""
     prefetch(pos, r)
     prefetch(cell, r)
     prefetch(ev_t, r)
     prefetch(ev_j, r)
     prefetch(ev_cnt, r)
     prefetch(cr_t, r)
+    prefetch(cr_kind, r)
     prefetch_calendar_path(r, queue, qoff)
 
 
 @jit(inline="always")
-def prefetch_stencil(r, t, pos, cell, cmem, ccnt, geo, band_x0, fs, members):
-    """Prefetch the member rows of the cells a full prediction of body r at time t (or
-    later in the re-base period) scans, or with ``members`` (the rows arrived) the
+def next_cell(r, cell, geo, ev_t, cr_t, cr_kind):
+    """The cell body r scans from at its next event: its cell, or if that event is a
+    crossing the cell it enters (under shear a y crossing can also move it one column;
+    then a neighbour of that cell: only a prefetch hint depends on it)."""
+    c = cell[r]
+    if cr_t[r] > ev_t[r]:
+        return c
+    nx = int(geo[2])
+    ny = int(geo[3])
+    b = c // nx
+    a = c - b * nx
+    kind = cr_kind[r]
+    if kind == 0:
+        a = wrap_index(a + 1, nx)
+    elif kind == 1:
+        a = wrap_index(a - 1, nx)
+    else:
+        b = wrap_index(b + (1 if kind == 2 else -1), ny)
+    return b * nx + a
+
+
+@jit(inline="always")
+def prefetch_stencil(c, t, pos, cmem, ccnt, geo, band_x0, fs, members):
+    """Prefetch the member rows of the cells a full prediction from cell c at time t
+    (or later in the re-base period) scans, or with ``members`` (the rows arrived) the
     records of their members."""
     nx = int(geo[2])
     ny = int(geo[3])
-    c = cell[r]
     b = c // nx
     a = c - b * nx
     for db in range(-1, 2):
@@ -711,15 +736,17 @@ def prefetch_stencil(r, t, pos, cell, cmem, ccnt, geo, band_x0, fs, members):
 
 
 @jit(inline="always")
-def prefetch_cells(r, t, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j, queue, qoff):
+def prefetch_cells(r, t, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t, ev_j, cr_t,
+                   cr_kind, queue, qoff):
     """Prefetch stage 2 for body r (stage 1 arrived): its candidate partner's record,
-    counter, cell and calendar path, and the member rows of r's stencil."""
+    counter, cell and calendar path, and the member rows of the stencil r will scan."""
     j = ev_j[r]
     prefetch(pos, j)
     prefetch(cnt, j)
     prefetch(cell, j)
     prefetch_calendar_path(j, queue, qoff)
-    prefetch_stencil(r, t, pos, cell, cmem, ccnt, geo, band_x0, fs, False)
+    prefetch_stencil(next_cell(r, cell, geo, ev_t, cr_t, cr_kind), t, pos, cmem, ccnt, geo,
+                     band_x0, fs, False)
 
 
 @jit
@@ -735,8 +762,9 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         i, te = queue_root(queue, qoff)
         if PREFETCH:
             # stage 3 for this event's body, and the cell rows of its partner's stencil
-            prefetch_stencil(i, te, pos, cell, cmem, ccnt, geo, band_x0, fs, True)
-            prefetch_stencil(ev_j[i], te, pos, cell, cmem, ccnt, geo, band_x0, fs, False)
+            prefetch_stencil(next_cell(i, cell, geo, ev_t, cr_t, cr_kind), te, pos, cmem,
+                             ccnt, geo, band_x0, fs, True)
+            prefetch_stencil(cell[ev_j[i]], te, pos, cmem, ccnt, geo, band_x0, fs, False)
         t_rb = fs[F_REBASE]
         if t_rb < te and t_rb < t_stop:
             rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
@@ -753,7 +781,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         if PREFETCH:
             nxt = queue_runner_up(queue, qoff)
             if nxt >= 0:
-                prefetch_entries(nxt, pos, cell, ev_t, ev_j, ev_cnt, cr_t, queue, qoff)
+                prefetch_entries(nxt, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, queue,
+                                 qoff)
         if cr_t[i] <= ev_t[i]:
             ic[I_CROSS] += 1
             kind = cr_kind[i]
@@ -762,8 +791,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             columns = SCAN_RIGHT if kind == 0 else (SCAN_LEFT if kind == 1 else SCAN_ALL)
             predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
             if PREFETCH and nxt >= 0:
-                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j,
-                               queue, qoff)
+                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t,
+                               ev_j, cr_t, cr_kind, queue, qoff)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
                                cand, work)
@@ -774,8 +803,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             ic[I_STALE] += 1
             ev_t[i] = INF
             if PREFETCH and nxt >= 0:
-                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j,
-                               queue, qoff)
+                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t,
+                               ev_j, cr_t, cr_kind, queue, qoff)
             predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand, work)
@@ -788,8 +817,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             ev_t[b] = INF
             predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
         if PREFETCH and nxt >= 0:
-            prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_j, queue,
-                           qoff)
+            prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t, ev_j,
+                           cr_t, cr_kind, queue, qoff)
         for b in (i, j):
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,

@@ -1,15 +1,18 @@
-"""CPU time per collision with the bodies in one 64-byte record each (the engine's
-layout, ``granflow.integrators.body_records``) against five separate contiguous
-arrays (pos, vel, tloc, ang, angv: granflow before the records).
+"""CPU time per collision with the engine's per-body records against separate
+contiguous arrays: the bodies' kinematics in one 64-byte record each
+(``granflow.integrators.body_records``; arrays pos, vel, tloc, ang, angv), or with
+``event`` the event entries in one 128-byte record each
+(``granflow.integrators.event_records``, the engine's layout from
+``PREFETCH_MIN_BODIES`` bodies; arrays ev_t, ev_j, ..., burst).
 
-    python examples/body_records_cost.py [N] [disk|dumbbell]
+    python examples/records_cost.py [N] [disk|dumbbell] [body|event]
 
 One simulation (elastic periodic disks, or sheared dumbbells L/D 1 at e = 0.8; area
 fraction 0.5) after an untimed stretch; then six rounds, each advancing a chunk with
 the arrays as separate copies and a chunk with them as records (the engine's arrays
-are swapped between chunks; both layouts compiled beforehand). Chunks are long
-enough (about 1.7e5 collisions at N = 1e6) that the re-base at the end of each call,
-a pass over all bodies, is a small part of them.
+are swapped between chunks; both layouts compiled beforehand; the trajectory is the
+same). Chunks are long enough (about 1.7e5 collisions at N = 1e6) that the re-base at
+the end of each call, a pass over all bodies, is a small part of them.
 """
 
 import sys
@@ -19,11 +22,20 @@ import numpy as np
 import granflow as gf
 from granflow.bench import cpu_us_per_collision
 from granflow.integrators.body_records import body_records
+from granflow.integrators.event_records import EVENT_FIELDS, event_records
 
-NAMES = ("pos", "vel", "ang", "angv", "tloc")
+BODY_FIELDS = ("pos", "vel", "ang", "angv", "tloc")
 
 
-def main(n=10_000, case="disk"):
+def records_of(engine, which):
+    """field -> view of new records holding the engine's current values."""
+    if which == "body":
+        views = body_records(*(getattr(engine, k) for k in BODY_FIELDS))
+        return dict(zip(BODY_FIELDS, views))
+    return event_records(len(engine.tloc), **{k: getattr(engine, k) for k in EVENT_FIELDS})
+
+
+def main(n=10_000, case="disk", which="body"):
     if case == "disk":
         scene = gf.Scene(gf.Disk(), gf.NormalRestitution(1.0), gf.Periodic())
     else:
@@ -32,17 +44,18 @@ def main(n=10_000, case="disk"):
     sim = gf.Simulation(scene, gf.initial_state(scene, n, 0.5, seed=1))
     engine = sim.engine
     sim.advance(0.5 if n >= 100_000 else 2.0, record=False)
+    fields = BODY_FIELDS if which == "body" else EVENT_FIELDS
 
     def as_records():
-        for name, view in zip(NAMES, body_records(*(getattr(engine, k) for k in NAMES))):
+        for name, view in records_of(engine, which).items():
             setattr(engine, name, view)
 
     def as_arrays():
-        for name in NAMES:
+        for name in fields:
             setattr(engine, name, np.ascontiguousarray(getattr(engine, name)))
 
     dt = 0.05 if n >= 1_000_000 else 2000.0 / n * (1.0 if case == "disk" else 0.5)
-    layouts = {"separate arrays": as_arrays, "records": as_records}
+    layouts = {"separate arrays": as_arrays, f"{which} records": as_records}
     for use in layouts.values():  # compile both layouts
         use()
         sim.advance(dt / 10, record=False)
@@ -58,4 +71,5 @@ def main(n=10_000, case="disk"):
 
 if __name__ == "__main__":
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 10_000,
-         sys.argv[2] if len(sys.argv) > 2 else "disk")
+         sys.argv[2] if len(sys.argv) > 2 else "disk",
+         sys.argv[3] if len(sys.argv) > 3 else "body")
