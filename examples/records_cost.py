@@ -1,9 +1,9 @@
 """CPU time per collision with the engine's per-body records against separate
 contiguous arrays: the bodies' kinematics in one 64-byte record each
 (``granflow.integrators.body_records``; arrays pos, vel, tloc, ang, angv), or with
-``event`` the event entries in one 128-byte record each
-(``granflow.integrators.event_records``, the engine's layout from
-``PREFETCH_MIN_BODIES`` bodies; arrays ev_t, ev_j, ..., burst).
+``event`` the layout of large systems (from ``PREFETCH_MIN_BODIES`` bodies): the
+event entries in one 128-byte record each (``granflow.integrators.event_records``;
+arrays ev_t, ev_j, ..., burst) and the collision counters cnt in the body records.
 
     python examples/records_cost.py [N] [disk|dumbbell] [body|event]
 
@@ -29,10 +29,12 @@ BODY_FIELDS = ("pos", "vel", "ang", "angv", "tloc")
 
 def records_of(engine, which):
     """field -> view of new records holding the engine's current values."""
+    kinematics = [getattr(engine, k) for k in BODY_FIELDS]
     if which == "body":
-        views = body_records(*(getattr(engine, k) for k in BODY_FIELDS))
-        return dict(zip(BODY_FIELDS, views))
-    return event_records(len(engine.tloc), **{k: getattr(engine, k) for k in EVENT_FIELDS})
+        return dict(zip(BODY_FIELDS, body_records(*kinematics)))
+    views = event_records(len(engine.tloc), **{k: getattr(engine, k) for k in EVENT_FIELDS})
+    views.update(zip(BODY_FIELDS + ("cnt",), body_records(*kinematics, engine.cnt)))
+    return views
 
 
 def main(n=10_000, case="disk", which="body"):
@@ -44,7 +46,7 @@ def main(n=10_000, case="disk", which="body"):
     sim = gf.Simulation(scene, gf.initial_state(scene, n, 0.5, seed=1))
     engine = sim.engine
     sim.advance(0.5 if n >= 100_000 else 2.0, record=False)
-    fields = BODY_FIELDS if which == "body" else EVENT_FIELDS
+    fields = BODY_FIELDS if which == "body" else EVENT_FIELDS + ("cnt",)
 
     def as_records():
         for name, view in records_of(engine, which).items():

@@ -188,8 +188,8 @@ def test_checkpoint_restart_is_bit_for_bit():
 
 def test_large_systems_keep_event_records_across_checkpoints():
     """From PREFETCH_MIN_BODIES bodies the event entries are views of one record per body
-    (event_records.py), in a new engine and in one restored from a checkpoint, which
-    then continues bit for bit."""
+    (event_records.py) and the collision counters live in the body records, in a new
+    engine and in one restored from a checkpoint, which then continues bit for bit."""
     from granflow.integrators.event_driven import PREFETCH_MIN_BODIES
     scene = _scene(gf.Disk(), 0.8, gf.LeesEdwards(1.0))
     sim = gf.Simulation(scene, gf.initial_state(scene, PREFETCH_MIN_BODIES, 0.5, seed=2))
@@ -197,6 +197,7 @@ def test_large_systems_keep_event_records_across_checkpoints():
     again = gf.Simulation.from_checkpoint(scene, sim.checkpoint())
     for engine in (sim.engine, again.engine):
         assert np.may_share_memory(engine.ev_t, engine.burst)  # one block of memory
+        assert np.may_share_memory(engine.cnt, engine.pos)
     first, second = sim.advance(0.1), again.advance(0.1)
     assert len(first) > PREFETCH_MIN_BODIES / 10
     np.testing.assert_array_equal(first.time, second.time)

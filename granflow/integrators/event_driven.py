@@ -233,12 +233,15 @@ class EventDrivenEngine(CheckpointArrays):
 
     def _lay_out_events(self, records):
         """With ``records`` (systems that prefetch), the event arrays become views of
-        one record per body (``event_records.py``); the values are kept."""
+        one record per body (``event_records.py``) and the collision counters move into
+        the body records' spare column (``body_records.py``); the values are kept."""
         if records:
             views = event_records(len(self.tloc),
                                   **{name: getattr(self, name) for name in EVENT_FIELDS})
             for name, view in views.items():
                 setattr(self, name, view)
+            self.pos, self.vel, self.ang, self.angv, self.tloc, self.cnt = body_records(
+                self.pos, self.vel, self.ang, self.angv, self.tloc, self.cnt)
 
     def _scratch(self):
         """Scratch arrays of predict_collisions (candidate rows, batched search)."""

@@ -2,21 +2,22 @@
 
 An event of body i reads and writes its candidate (time ``ev_t``, partner ``ev_j``, the
 partner's counter ``ev_cnt``, image row ``ev_ky``), its crossing (``cr_t``,
-``cr_kind``), its own counter ``cnt`` and cell ``cell``; a crossing also its column in
-the cell table ``slot``, a collision its last collision time ``lastc`` and ``burst``
-count. As eleven arrays these are up to eleven cache lines per body, each a miss once
-the system is much larger than the cache; in one record (n, 16), float64 and int64
-views of the same rows starting on a 64-byte boundary, they are two, and the fields
-every event reads are in the first:
+``cr_kind``) and cell ``cell``; a crossing also its column in the cell table
+``slot``, a collision its last collision time ``lastc`` and ``burst`` count (and both
+bodies' counters ``cnt``, which in these systems live in the body records:
+``body_records.py``). As ten arrays these are up to ten cache lines per body, each a
+miss once the system is much larger than the cache; in one record (n, 16), float64
+and int64 views of the same rows starting on a 64-byte boundary, they are two, and the
+fields every event reads are in the first:
 
-    columns 0-7: ev_t, cr_t (float), ev_j, ev_cnt, ev_ky, cnt, cell, cr_kind (int)
+    columns 0-7: ev_t, cr_t (float), ev_j, ev_cnt, ev_ky, unused, cell, cr_kind (int)
     columns 8-15: slot (int), lastc (float), burst (int), unused
 
-The loop still takes the eleven arrays: they are strided views of the record, like
-the body records (``body_records.py``). The engine uses them where it prefetches
-(``PREFETCH_MIN_BODIES``): with prefetching, fewer lines to fetch per event pays
-(``python examples/records_cost.py 1000000 disk event``: 2.10-2.16 -> 1.95-2.03 us per
-collision of periodic disks); with everything in cache the strided views cost
+The loop still takes the ten arrays: they are strided views of the record, like the
+body records. The engine uses them where it prefetches (``PREFETCH_MIN_BODIES``): with
+prefetching, fewer lines to fetch per event pays (``python examples/records_cost.py
+1000000 disk event``, with the counter still in this record: 2.10-2.16 -> 1.95-2.03 us
+per collision of periodic disks); with everything in cache the strided views cost
 (N = 1e3: 0.81-0.86 -> 0.91-0.95 us). docs/performance.md, session 6.
 """
 
@@ -26,8 +27,8 @@ from .body_records import aligned_rows
 
 EVENT_COLUMNS = 16
 FLOAT_FIELDS = {"ev_t": 0, "cr_t": 1, "lastc": 9}
-INT_FIELDS = {"ev_j": 2, "ev_cnt": 3, "ev_ky": 4, "cnt": 5, "cell": 6, "cr_kind": 7,
-              "slot": 8, "burst": 10}
+INT_FIELDS = {"ev_j": 2, "ev_cnt": 3, "ev_ky": 4, "cell": 6, "cr_kind": 7, "slot": 8,
+              "burst": 10}
 EVENT_FIELDS = tuple(FLOAT_FIELDS) + tuple(INT_FIELDS)
 
 
