@@ -678,9 +678,10 @@ def prefetch_calendar_path(r, queue, qoff):
 
 
 @jit(inline="always")
-def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, queue, qoff):
+def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, lastc, queue, qoff):
     """Prefetch stage 1 for body r: its record, event entries and calendar path (with
-    event records, event_records.py, the entries are one line: the rest hit it)."""
+    event records, event_records.py, the entries are two lines, ``lastc`` the second:
+    the rest hit them; the partner's second line is not worth it, docs/performance.md)."""
     prefetch(pos, r)
     prefetch(cell, r)
     prefetch(ev_t, r)
@@ -688,6 +689,7 @@ def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, queue, qof
     prefetch(ev_cnt, r)
     prefetch(cr_t, r)
     prefetch(cr_kind, r)
+    prefetch(lastc, r)
     prefetch_calendar_path(r, queue, qoff)
 
 
@@ -781,8 +783,8 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
         if PREFETCH:
             nxt = queue_runner_up(queue, qoff)
             if nxt >= 0:
-                prefetch_entries(nxt, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, queue,
-                                 qoff)
+                prefetch_entries(nxt, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, lastc,
+                                 queue, qoff)
         if cr_t[i] <= ev_t[i]:
             ic[I_CROSS] += 1
             kind = cr_kind[i]
