@@ -147,3 +147,15 @@ def test_dumbbell_with_touching_disks_up_to_rounding():
     shape = gf.FusedDisks.dumbbell(0.9999999999999999, diameter=1.6738324780830658)
     d = 1.6738324780830658
     assert shape.area == pytest.approx(2.0 * math.pi * d * d / 4.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("aspect", [1e-300, 1e-17, 1e-14, 1e-9])
+def test_dumbbell_with_disks_a_rounding_apart_has_the_area_of_one(aspect):
+    """Disks whose centres are a few ulps apart were both counted (the test whether an
+    arc lies inside the other disk cannot tell the two circles apart): twice a disk's
+    area at aspect 1e-17. The union of two disks L apart has area pi D^2 / 4 + D L to
+    first order in L."""
+    d = 1.3
+    shape = gf.FusedDisks.dumbbell(aspect, diameter=d)
+    assert shape.area == pytest.approx(math.pi * d * d / 4.0 + d * d * aspect, rel=1e-11)
+    assert shape.moment_of_inertia == pytest.approx(d * d / 8.0, rel=1e-8)

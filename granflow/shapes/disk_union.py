@@ -17,6 +17,10 @@ import math
 
 import numpy as np
 
+# centre distances below this times the sum of the radii count as concentric (two disks
+# a few ulps apart were counted twice: FusedDisks.dumbbell(1e-17) had twice a disk's area)
+CONCENTRIC_TOL = 1e-12
+
 
 def _cos_powers(t0, t1):
     """Integrals of cos^k t over [t0, t1] for k = 1..4."""
@@ -57,18 +61,26 @@ def _uncovered_arcs(k, centres, radii):
     cx, cy = centres[k]
     r = radii[k]
     cuts = [0.0, 2 * math.pi]
+    inside = {k}  # disks within k (up to rounding): they cover none of its boundary
     for m in range(len(radii)):
         if m == k:
             continue
         dx, dy = centres[m, 0] - cx, centres[m, 1] - cy
         dist = math.hypot(dx, dy)
         rm = radii[m]
-        if dist == 0.0 and rm == r and m < k:
-            return []  # duplicate disk: keep only the first copy's boundary
+        if dist <= CONCENTRIC_TOL * (r + rm):
+            # concentric up to rounding: the coverage test below cannot tell the two
+            # boundaries apart, so decide here (relative error of the area <~ 1e-12)
+            if rm > r or (rm == r and m < k):
+                return []  # inside the other disk, or a duplicate: keep the first copy
+            inside.add(m)
+            continue
         if dist >= r + rm or dist <= abs(r - rm):
             continue
         base = math.atan2(dy, dx)
-        cos_half = (r * r + dist * dist - rm * rm) / (2 * r * dist)
+        # law of cosines, with r^2 - rm^2 factored: r^2 + dist^2 - rm^2 loses dist^2
+        # below r^2's last digit (disks 1e-9 apart got half their extra area)
+        cos_half = ((r - rm) * (r + rm) + dist * dist) / (2 * r * dist)
         half = math.acos(min(1.0, max(-1.0, cos_half)))  # rounding can leave [-1, 1]
         cuts += [(base - half) % (2 * math.pi), (base + half) % (2 * math.pi)]
     cuts.sort()
@@ -80,7 +92,7 @@ def _uncovered_arcs(k, centres, radii):
         px, py = cx + r * math.cos(tm), cy + r * math.sin(tm)
         covered = False
         for m in range(len(radii)):
-            if m == k:
+            if m in inside:
                 continue
             if math.hypot(px - centres[m, 0], py - centres[m, 1]) < radii[m]:
                 covered = True
