@@ -40,7 +40,8 @@ re-based, so they stay small):
   runner-up now. Its record, entries and calendar path are prefetched when an event
   starts; its partner's and the member rows of the cells it will scan once this
   event's predictions begin (the entries have arrived); the records of those members,
-  and the rows of its partner's cells, when it comes up. If its event is a crossing,
+  and the rows of its partner's cells, when it comes up, and the records of the
+  partner's cell members once its own prediction is done. If its event is a crossing,
   the cells are those around the cell it enters. Only loads are hinted: trajectories
   are bit for bit those without it (examples/prefetch_cost.py). Such systems also keep
   their event entries in one record per body (event_records.py).
@@ -825,6 +826,10 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
             predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
                                cand, work)
+            if PREFETCH and b == i:
+                # the partner's stencil rows (prefetched when this event started) are
+                # in: now the records of their members, which j's prediction reads
+                prefetch_stencil(cell[j], te, pos, cmem, ccnt, geo, band_x0, fs, True)
             queue_update(queue, qoff, ev_t, cr_t, b)
         if collapsed:
             return 2
