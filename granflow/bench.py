@@ -13,8 +13,9 @@ peak memory (VmHWM of the child) belong to that case alone:
   done) with a fresh, empty ``GRANFLOW_CACHE_DIR``;
 - cached start (``cached_start_s``), per case: the same with that now-warm cache dir;
 - timed run, per case, with the same warm cache dir: ``EQUILIBRATION_TIME`` untimed,
-  then ``advance(dt, record=False)`` in chunks until ``--seconds`` of wall time have
-  been spent inside ``advance``; collisions / that wall time is ``collisions_per_s``.
+  then ``advance(dt, record=False)`` in chunks of about CHUNK_WALL_S until
+  ``--seconds`` of wall time have been spent inside ``advance``; collisions / that wall
+  time is ``collisions_per_s``.
   For elastic periodic disks the relative energy drift over the timed run is reported,
   and the virial compressibility Z from a separate, shorter recorded segment, next to
   Henderson's equation of state.
@@ -40,8 +41,10 @@ from .errors import GranflowError
 SEED = 1
 SHEAR_RATE = 1.0
 EQUILIBRATION_TIME = 2.0  # untimed, in time units (strain 2 under shear); see docs
-FIRST_CHUNK = 1e-3  # time units; chunks double until one takes CHUNK_WALL_S
-CHUNK_WALL_S = 0.25
+# Timed chunks aim at CHUNK_WALL_S of wall time each, the first sized from the rate of
+# the equilibration run: every advance() ends by synchronising all N bodies (about
+# 12-18 ms at N = 1e6), which chunks this long keep near 1 % of the timed run.
+CHUNK_WALL_S = 1.0
 TIMED_S = {"full": 5.0, "quick": 2.0}  # wall time spent in the timed advance calls
 C_MIN_COLLISIONS, C_MAX_COLLISIONS = 1_000_000, 10_000_000
 
@@ -123,13 +126,14 @@ def _kinetic_energy(sim):
     return sum(sim.state.kinetic_energy(sim.scene.shape))
 
 
-def _advance_for(sim, seconds, record, on_log=None):
+def _advance_for(sim, seconds, record, first_chunk, on_log=None):
     """Advance in chunks until ``seconds`` of wall time were spent in ``advance``.
 
-    Chunks start at FIRST_CHUNK time units and double until one takes CHUNK_WALL_S.
-    Returns (wall time inside advance, simulated time); each log goes to ``on_log``.
+    The first chunk is ``first_chunk`` time units; each next one is scaled (by 1/2 to 2)
+    to take about CHUNK_WALL_S. Returns (wall time inside advance, simulated time);
+    each log goes to ``on_log``.
     """
-    dt, wall, sim_time = FIRST_CHUNK, 0.0, 0.0
+    dt, wall, sim_time = first_chunk, 0.0, 0.0
     while wall < seconds:
         start = time.perf_counter()
         log = sim.advance(dt, record=record)
@@ -138,8 +142,7 @@ def _advance_for(sim, seconds, record, on_log=None):
         sim_time += dt
         if on_log is not None:
             on_log(log)
-        if spent < CHUNK_WALL_S:
-            dt *= 2.0
+        dt *= min(2.0, max(0.5, CHUNK_WALL_S / max(spent, 1e-9)))
     return wall, sim_time
 
 
@@ -154,7 +157,7 @@ def cpu_us_per_collision(sim, duration):
     return spent / max(1, sim.counters["collisions"] - collisions) * 1e6
 
 
-def _virial_z(sim, seconds):
+def _virial_z(sim, seconds, first_chunk):
     """Z = 1 + sum(separation . impulse) / (2 N T t) over a recorded segment (2D)."""
     n = sim.state.n
     temperature = _kinetic_energy(sim) / n  # 2D, m = 1, zero total momentum
@@ -165,7 +168,7 @@ def _virial_z(sim, seconds):
         total[0] += float((log.separation * log.impulse).sum())
         total[1] += len(log)
 
-    _, duration = _advance_for(sim, seconds, record=True, on_log=accumulate)
+    _, duration = _advance_for(sim, seconds, True, first_chunk, on_log=accumulate)
     return 1.0 + total[0] / (2.0 * n * temperature * duration), total[1]
 
 
@@ -185,18 +188,21 @@ def child(t0, spec, mode, seconds):
     out = {"ready_s": time.perf_counter() - t0}
     if mode == "start":
         return out
+    start = time.perf_counter()
     sim.advance(EQUILIBRATION_TIME, record=False)
+    # simulated time per CHUNK_WALL_S at the equilibration's rate
+    first_chunk = EQUILIBRATION_TIME * CHUNK_WALL_S / (time.perf_counter() - start)
     elastic_periodic = spec["boundary"] == "periodic" and spec["restitution"] == 1.0
     energy0 = _kinetic_energy(sim) if elastic_periodic else None
     before = sim.counters
-    wall, sim_time = _advance_for(sim, seconds, record=False)
+    wall, sim_time = _advance_for(sim, seconds, False, first_chunk)
     after = sim.counters
     out["peak_memory_mb"] = _peak_memory_mb()
     out.update(wall_s=wall, sim_time=sim_time,
                **{key: after[key] - before[key] for key in after})
     if elastic_periodic:
         out["energy_drift"] = _kinetic_energy(sim) / energy0 - 1.0
-        out["Z"], out["Z_collisions"] = _virial_z(sim, 0.5 * seconds)
+        out["Z"], out["Z_collisions"] = _virial_z(sim, 0.5 * seconds, first_chunk)
         eta = spec["area_fraction"]
         out["Z_henderson"] = (1.0 + eta ** 2 / 8.0) / (1.0 - eta) ** 2
     return out

@@ -44,3 +44,25 @@ def test_missing_yardstick_exits_2_with_one_line(monkeypatch, tmp_path, capsys):
 def test_bad_arguments_exit_2(argv, capsys):
     assert main(["bench", *argv]) == 2
     assert capsys.readouterr().err.startswith("granflow: error:")
+
+
+def test_timed_chunks_settle_at_the_chunk_wall_time(monkeypatch):
+    # a fake simulation on a fake clock: advancing dt takes 3 dt seconds of "wall time";
+    # from a first chunk 100x too short, chunks grow (at most 2x each) to CHUNK_WALL_S
+    clock = [0.0]
+    monkeypatch.setattr(bench.time, "perf_counter", lambda: clock[0])
+
+    class Sim:
+        chunks = []
+
+        def advance(self, dt, record):
+            self.chunks.append(dt)
+            clock[0] += 3.0 * dt
+
+    sim = Sim()
+    wall, sim_time = bench._advance_for(sim, 10.0, False, bench.CHUNK_WALL_S / 300.0)
+    assert wall == pytest.approx(3.0 * sim_time) and wall >= 10.0
+    assert sim.chunks[1] == pytest.approx(2.0 * sim.chunks[0])
+    assert all(b <= 2.0 * a * (1 + 1e-12) for a, b in zip(sim.chunks, sim.chunks[1:]))
+    assert sim.chunks[-1] * 3.0 == pytest.approx(bench.CHUNK_WALL_S)
+    assert len(sim.chunks) <= 7 + 10.0 / bench.CHUNK_WALL_S
