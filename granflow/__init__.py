@@ -13,6 +13,7 @@ from .initial import initial_state
 from .io import RunFileError, load
 from .integrators import EventDriven, Integrator, Retrospective
 from .rules import CollisionRule, NormalRestitution, TCModel
+from .registry import register
 from .results import Results
 from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
@@ -28,5 +29,5 @@ __all__ = [
     "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
     "Retrospective",
     "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "initial_state",
-    "io", "load", "observables", "statistics", "testing", "time_to_contact",
+    "io", "load", "observables", "register", "statistics", "testing", "time_to_contact",
 ]

@@ -7,6 +7,7 @@ import os
 import h5py
 import numpy as np
 
+from ..errors import GranflowError
 from ..statistics import Estimate
 from .errors import RunFileError
 from .layout import FORMAT, VERSION, loads
@@ -36,6 +37,8 @@ def open_run(path):
         except (KeyError, ValueError, TypeError, OSError) as exc:
             if isinstance(exc, RunFileError):
                 raise
+            if isinstance(exc, GranflowError):  # e.g. a plugin's type that is not known
+                raise RunFileError(f"{path}: {exc}") from None
             raise RunFileError(f"{path} is corrupt or incomplete ({exc!r})") from None
     finally:
         f.close()

@@ -6,6 +6,7 @@ units, ``kinematics`` and ``collisional`` for the shared definitions (peculiar v
 stress, energy balance), ``granflow.statistics`` for the errors.
 """
 
+from ..registry import rebuild
 from .angular_velocity import MeanAngularVelocity
 from .base import Observable
 from .dissipation import Dissipation
@@ -34,14 +35,12 @@ def paper():
 
 
 def from_dict(data, registry=None):
-    """Rebuild an observable from ``Observable.to_dict()`` (built-ins, or ``registry``:
-    class name -> class, for plugins)."""
-    data = dict(data)
-    kind = data.pop("type")
+    """Rebuild an observable from ``Observable.to_dict()``: a built-in one, one of
+    ``registry`` (class name -> class), or a registered plugin's (``granflow.registry``)."""
     classes = {**BUILTIN, **(registry or {})}
-    if kind not in classes:
-        raise ValueError(f"unknown observable type {kind!r}; known: {sorted(classes)}")
-    return classes[kind](**data)
+    if data.get("type") in classes:
+        return classes[data["type"]](**{k: v for k, v in data.items() if k != "type"})
+    return rebuild("observable", data, classes)
 
 
 def collect(observables, cut="auto"):

@@ -1,13 +1,14 @@
 """Hard body shapes: the abstract ``Shape`` and the built-in ``Disk`` and ``FusedDisks``."""
 
-from ..errors import ParameterError
+from ..registry import rebuild
 from .base import Shape, ShapeKernels
 from .disk import Disk
 from .fused_disks import FusedDisks
 
 
 def from_dict(data):
-    """Rebuild a built-in shape from ``Shape.to_dict()`` output."""
+    """Rebuild a shape from ``Shape.to_dict()`` output (a built-in one, or a plugin's:
+    ``granflow.registry``)."""
     kind = data.get("type")
     if kind == "Disk":
         return Disk(diameter=data["diameter"], mass=data.get("mass", 1.0))
@@ -15,7 +16,7 @@ def from_dict(data):
         return FusedDisks(offsets=data["offsets"], diameters=data["diameters"],
                           mass=data.get("mass", 1.0),
                           moment_of_inertia=data.get("moment_of_inertia"))
-    raise ParameterError(f"unknown shape type {kind!r}; expected 'Disk' or 'FusedDisks'")
+    return rebuild("shape", data, ("Disk", "FusedDisks"))
 
 
 __all__ = ["Shape", "ShapeKernels", "Disk", "FusedDisks", "from_dict"]
