@@ -101,6 +101,9 @@ def initial_state(scene, n, area_fraction, seed=None, melt=None):
     rotating = type(shape).rotating
     melt = (2.0 if rotating else 0.0) if melt is None else non_negative("melt", melt)
     side = math.sqrt(n * shape.area / phi)
+    from .integrators.event_driven import cell_geometry  # late import, as Simulation below
+
+    cell_geometry(shape, scene.boundary, (side, side))  # refuses a box the engines cannot run
     lattice = _lattice(shape, int(n), side)
     if lattice is None:
         raise ParameterError(

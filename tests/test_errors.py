@@ -40,6 +40,8 @@ SCENE = gf.Scene(gf.Disk(), gf.NormalRestitution(0.9), gf.Periodic())
     ({"n": 50, "area_fraction": 1.0}, "area_fraction"),
     ({"n": 50, "area_fraction": -0.1}, "area_fraction"),
     ({"n": 50, "area_fraction": math.nan}, "area_fraction"),
+    # a box of 2.2 x 2.2 diameters: the engines need 3 interaction ranges a side
+    ({"n": 3, "area_fraction": 0.5}, "too small .* use more bodies"),
 ])
 def test_invalid_initial_state(kwargs, words):
     with pytest.raises(gf.ParameterError, match=words):
