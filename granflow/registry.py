@@ -81,11 +81,10 @@ def _load_entry_points():
     for point in installed_entry_points():
         try:
             target = point.load()
+            if inspect.isclass(target):
+                register(target)
         except Exception as exc:  # a broken plugin must not hide the others
             _ENTRY_POINTS["failed"].append(f"{point.name} = {point.value} ({exc!r})")
-            continue
-        if inspect.isclass(target):
-            register(target)
 
 
 def rebuild(kind, data, builtin):

@@ -110,6 +110,8 @@ def test_entry_points_are_loaded_on_the_first_miss(fresh_registry, monkeypatch, 
     points = [importlib.metadata.EntryPoint("FromEntryPoint", "ep_plugin:FromEntryPoint",
                                             registry.ENTRY_POINT_GROUP),
               importlib.metadata.EntryPoint("Broken", "no_such_module:Thing",
+                                            registry.ENTRY_POINT_GROUP),
+              importlib.metadata.EntryPoint("NotAComponent", "json:JSONDecoder",
                                             registry.ENTRY_POINT_GROUP)]
     calls = []
 
@@ -122,7 +124,7 @@ def test_entry_points_are_loaded_on_the_first_miss(fresh_registry, monkeypatch, 
     assert type(boundary).__name__ == "FromEntryPoint" and boundary.width == 3.0
     assert calls == [1]
     # still unknown: the message names the entry point that failed; loaded only once
-    with pytest.raises(gf.ParameterError, match="no_such_module:Thing"):
+    with pytest.raises(gf.ParameterError, match="no_such_module:Thing.*not a granflow"):
         boundaries.from_dict({"type": "Other"})
     assert calls == [1]
 
