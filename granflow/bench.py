@@ -43,7 +43,7 @@ SHEAR_RATE = 1.0
 EQUILIBRATION_TIME = 2.0  # untimed, in time units (strain 2 under shear); see docs
 # Timed chunks aim at CHUNK_WALL_S of wall time each, the first sized from the rate of
 # the equilibration run: every advance() ends by synchronising all N bodies (about
-# 12-18 ms at N = 1e6), which chunks this long keep near 1 % of the timed run.
+# 12-19 ms at N = 1e6), which chunks this long keep near 1 % of the timed run.
 CHUNK_WALL_S = 1.0
 TIMED_S = {"full": 5.0, "quick": 2.0}  # wall time spent in the timed advance calls
 C_MIN_COLLISIONS, C_MAX_COLLISIONS = 1_000_000, 10_000_000

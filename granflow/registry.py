@@ -29,7 +29,8 @@ _ENTRY_POINTS = {"loaded": False, "failed": []}
 
 
 def _bases():
-    """kind -> abstract base class (imported late: the bases import this package)."""
+    """kind -> abstract base class (imported late: the component packages import this
+    module)."""
     from .boundaries.base import Boundary
     from .observables.base import Observable
     from .rules.base import CollisionRule

@@ -1,8 +1,9 @@
 """The engine's invariants on random small systems drawn by hypothesis: any built-in
 shape (disks, dumbbells from L/D = 0 to 2), periodic boxes (elastic or inelastic) or
-sheared ones (inelastic), 8-60 bodies, a few short advances. After every advance: no overlaps; in a
-periodic box linear momentum unchanged and the kinetic energy lost equal to the log's
-energy_lost; under Lees-Edwards the y momentum unchanged (the images move along x)."""
+sheared ones (inelastic), 8-60 bodies, a few short advances. After every advance: no
+overlaps; in a periodic box linear momentum unchanged and the kinetic energy lost equal
+to the log's energy_lost; under Lees-Edwards the y momentum unchanged (the images move
+along x)."""
 
 import math
 
