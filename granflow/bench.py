@@ -24,6 +24,10 @@ peak memory (VmHWM of the child) belong to that case alone:
 repository root, or ``$GRANFLOW_YARDSTICK``) right after each case: the matching disk
 case, or for dumbbells the elastic periodic disks at the same N and area fraction
 (the issue states the dumbbell target against those), and reports granflow / C.
+
+``granflow bench accuracy`` is ``granflow.bench_accuracy``; ``granflow bench growth``
+(the growth of the cost per collision from N = 1e3 to 1e6, both sizes timed in
+alternation in one process) is ``granflow.bench_growth``.
 """
 
 import json
@@ -82,14 +86,17 @@ def add_arguments(parser):
     ``accuracy``: ``granflow.bench_accuracy``)."""
     from . import bench_accuracy
 
-    parser.add_argument("suite", nargs="?", choices=("speed", "accuracy"), default="speed",
+    parser.add_argument("suite", nargs="?", choices=("speed", "accuracy", "growth"),
+                        default="speed",
                         help="speed (default): collisions per second against the C "
                              "yardstick; accuracy: Retrospective against EventDriven "
-                             "(docs/accuracy.md)")
+                             "(docs/accuracy.md); growth: cost per collision at N = 1e6 "
+                             "over N = 1e3, timed in alternation in one process")
     parser.add_argument("--json", action="store_true", help="one JSON object per line")
     parser.add_argument("--quick", action="store_true",
                         help=f"speed: only N <= {QUICK_MAX_N} cases (under two minutes); "
-                             "accuracy: 2 scenes, 2 steps (under 10 minutes)")
+                             "accuracy: 2 scenes, 2 steps (under 10 minutes); growth: "
+                             "N = 1e3 -> 1e5, 4 rounds")
     bench_accuracy.add_arguments(parser)
     parser.add_argument("--compare-c", action="store_true",
                         help="also run the C yardstick (../shared/yardstick from the "
@@ -344,6 +351,13 @@ def main(args):
         from .bench_accuracy import main as accuracy_main
 
         return accuracy_main(args)
+    if args.suite == "growth":
+        if args.case or args.seconds is not None or args.out:
+            raise GranflowError("--case, --seconds and --out do not apply to granflow bench "
+                                "growth; it takes --quick, --json, --compare-c")
+        from .bench_growth import main as growth_main
+
+        return growth_main(args)
     if args.out:
         raise GranflowError("--out belongs to granflow bench accuracy")
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):

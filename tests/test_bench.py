@@ -1,11 +1,14 @@
-"""``granflow bench``: one tiny case end to end (JSON keys), and its error exits."""
+"""``granflow bench``: one tiny case end to end (JSON keys), its error exits, and the
+paired growth measurement of ``granflow bench growth`` on tiny sizes."""
 
 import json
 
+import numpy as np
 import pytest
 
-from granflow import bench
+from granflow import bench, bench_growth
 from granflow.cli import main
+from granflow.errors import GranflowError
 
 SPEC_KEYS = {"case", "shape", "aspect", "boundary", "restitution", "area_fraction", "n",
              "collisions", "wall_s", "collisions_per_s", "peak_memory_mb", "compile_s",
@@ -66,3 +69,30 @@ def test_timed_chunks_settle_at_the_chunk_wall_time(monkeypatch):
     assert all(b <= 2.0 * a * (1 + 1e-12) for a, b in zip(sim.chunks, sim.chunks[1:]))
     assert sim.chunks[-1] * 3.0 == pytest.approx(bench.CHUNK_WALL_S)
     assert len(sim.chunks) <= 7 + 10.0 / bench.CHUNK_WALL_S
+
+
+def test_growth_pairs_rounds_of_both_sizes_in_one_process():
+    # tiny sizes, short chunks: the keys, the per-round ratios and their summaries
+    r = bench_growth.measure(200, 800, rounds=3, chunk_cpu_s=0.05, progress=None)
+    assert r["n_small"] == 200 and r["n_large"] == 800 and r["rounds"] == 3
+    small, large = np.array(r["us_small_rounds"]), np.array(r["us_large_rounds"])
+    assert len(small) == len(large) == 3 and np.all(small > 0) and np.all(large > 0)
+    ratio = large / small
+    assert r["growth"] == pytest.approx(np.median(ratio))
+    assert r["growth_min"] <= r["growth"] <= r["growth_max"]
+    assert r["growth_mean"] == pytest.approx(ratio.mean())
+    assert r["growth_sem"] == pytest.approx(ratio.std(ddof=1) / np.sqrt(3))
+    assert r["us_per_collision_small"] == pytest.approx(np.median(small))
+    json.dumps(r)  # JSON-able
+
+
+@pytest.mark.parametrize("argv", [["growth", "--case", "disk-le-e0.8-N1000"],
+                                  ["growth", "--seconds", "1"], ["growth", "--out", "x"]])
+def test_growth_refuses_the_speed_bench_flags(argv, capsys):
+    assert main(["bench", *argv]) == 2
+    assert "do not apply to granflow bench growth" in capsys.readouterr().err
+
+
+def test_growth_refuses_sizes_out_of_order():
+    with pytest.raises(GranflowError, match="n_small < n_large"):
+        bench_growth.measure(1000, 1000, rounds=2)
