@@ -43,16 +43,16 @@ ROUNDS = {"full": 8, "quick": 4}
 C_ROUNDS = 3
 
 
-def _equilibrated(gf, n):
+def _equilibrated(gf, n, chunk_cpu_s):
     """(simulation, chunk duration) for elastic periodic disks: equilibrated, and the
-    simulated time that takes about CHUNK_CPU_S of CPU time at the equilibration's rate."""
+    simulated time that takes about chunk_cpu_s of CPU time at the equilibration's rate."""
     scene = gf.Scene(gf.Disk(), gf.NormalRestitution(1.0), gf.Periodic())
     sim = gf.Simulation(scene, gf.initial_state(scene, n, AREA_FRACTION, seed=SEED))
     sim.advance(0.0, record=False)
     start = time.process_time()
     sim.advance(EQUILIBRATION_TIME, record=False)
     spent = max(time.process_time() - start, 1e-6)
-    return sim, EQUILIBRATION_TIME * CHUNK_CPU_S / spent
+    return sim, EQUILIBRATION_TIME * chunk_cpu_s / spent
 
 
 def _progress(text):
@@ -66,20 +66,18 @@ def measure(n_small, n_large, rounds, chunk_cpu_s=CHUNK_CPU_S, progress=_progres
     import granflow as gf
 
     progress = progress or (lambda text: None)
-
     if not (2 <= n_small < n_large) or rounds < 1:
         raise GranflowError(f"growth needs 2 <= n_small < n_large and rounds >= 1, got "
                             f"{n_small}, {n_large}, {rounds}")
     runs = []
     for n in (n_small, n_large):
         progress(f"N = {n}: initial state and {EQUILIBRATION_TIME:g} time units untimed")
-        runs.append(_equilibrated(gf, n))
-    scale = chunk_cpu_s / CHUNK_CPU_S
+        runs.append(_equilibrated(gf, n, chunk_cpu_s))
     cost = np.zeros((rounds, 2))
     for r in range(rounds):
         for s in ((0, 1) if r % 2 == 0 else (1, 0)):
             sim, chunk = runs[s]
-            cost[r, s] = cpu_us_per_collision(sim, chunk * scale)
+            cost[r, s] = cpu_us_per_collision(sim, chunk)
         progress(f"round {r + 1}/{rounds}: {cost[r, 1] / cost[r, 0]:.3f}")
     ratio = cost[:, 1] / cost[:, 0]
     sem = float(np.std(ratio, ddof=1) / math.sqrt(rounds)) if rounds > 1 else math.nan
