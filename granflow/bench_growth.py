@@ -22,7 +22,7 @@ timed in alternation:
 
 ``--compare-c`` runs the C yardstick (``bench.yardstick``) at both sizes, alternately,
 ``C_ROUNDS`` times, and reports its growth (median over rounds of the ratio of its
-collision rates) beside granflow's. ``--quick``: N = 1e3 -> 1e5, 4 rounds (about 20 s;
+collision rates) beside granflow's. ``--quick``: N = 1e3 -> 1e5, 4 rounds (about 10 s;
 not the target's sizes).
 """
 
@@ -33,7 +33,8 @@ import time
 
 import numpy as np
 
-from .bench import EQUILIBRATION_TIME, SEED, _run_c, cpu_us_per_collision, yardstick
+from .bench import (C_MIN_COLLISIONS, EQUILIBRATION_TIME, SEED, _run_c,
+                    cpu_us_per_collision, yardstick)
 from .errors import GranflowError
 
 AREA_FRACTION = 0.5
@@ -66,8 +67,8 @@ def measure(n_small, n_large, rounds, chunk_cpu_s=CHUNK_CPU_S, progress=_progres
     import granflow as gf
 
     progress = progress or (lambda text: None)
-    if not (2 <= n_small < n_large) or rounds < 1:
-        raise GranflowError(f"growth needs 2 <= n_small < n_large and rounds >= 1, got "
+    if not (2 <= n_small < n_large) or rounds < 2:
+        raise GranflowError(f"growth needs 2 <= n_small < n_large and rounds >= 2, got "
                             f"{n_small}, {n_large}, {rounds}")
     runs = []
     for n in (n_small, n_large):
@@ -80,7 +81,7 @@ def measure(n_small, n_large, rounds, chunk_cpu_s=CHUNK_CPU_S, progress=_progres
             cost[r, s] = cpu_us_per_collision(sim, chunk)
         progress(f"round {r + 1}/{rounds}: {cost[r, 1] / cost[r, 0]:.3f}")
     ratio = cost[:, 1] / cost[:, 0]
-    sem = float(np.std(ratio, ddof=1) / math.sqrt(rounds)) if rounds > 1 else math.nan
+    sem = float(np.std(ratio, ddof=1) / math.sqrt(rounds))
     return {"case": f"growth-disk-periodic-e1-N{n_small}-N{n_large}", "shape": "disk",
             "boundary": "periodic", "restitution": 1.0, "area_fraction": AREA_FRACTION,
             "n_small": n_small, "n_large": n_large, "rounds": rounds, "clock": "cpu",
@@ -94,12 +95,13 @@ def measure(n_small, n_large, rounds, chunk_cpu_s=CHUNK_CPU_S, progress=_progres
 
 def compare_c(script, n_small, n_large, rounds=C_ROUNDS):
     """Keys c_*: the C yardstick's growth, its two sizes run alternately ``rounds`` times
-    (each run times about 1e6 collisions, its minimum)."""
+    (each run times C_MIN_COLLISIONS collisions)."""
     rates = np.zeros((rounds, 2))
     for r in range(rounds):
         _progress(f"C yardstick, round {r + 1}/{rounds}")
         for s, n in enumerate((n_small, n_large)):
-            rates[r, s] = _run_c(script, n, AREA_FRACTION, 1.0, "periodic", 0)["coll_per_s"]
+            rates[r, s] = _run_c(script, n, AREA_FRACTION, 1.0, "periodic",
+                                  C_MIN_COLLISIONS)["coll_per_s"]
     ratio = rates[:, 0] / rates[:, 1]
     return {"c_rounds": rounds, "c_collisions_per_s_small": float(np.median(rates[:, 0])),
             "c_collisions_per_s_large": float(np.median(rates[:, 1])),

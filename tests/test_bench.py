@@ -93,6 +93,8 @@ def test_growth_refuses_the_speed_bench_flags(argv, capsys):
     assert "do not apply to granflow bench growth" in capsys.readouterr().err
 
 
-def test_growth_refuses_sizes_out_of_order():
+def test_growth_refuses_sizes_out_of_order_and_a_single_round():
     with pytest.raises(GranflowError, match="n_small < n_large"):
         bench_growth.measure(1000, 1000, rounds=2)
+    with pytest.raises(GranflowError, match="rounds >= 2"):
+        bench_growth.measure(100, 1000, rounds=1)
