@@ -7,8 +7,8 @@ shear rate. Angles counter-clockwise positive. See README.md and docs/.
 from .boundaries import Boundary, LeesEdwards, Periodic
 from .collision_log import CollisionLog
 from .contact import Body, time_to_contact
-from .errors import (GranflowError, InelasticCollapse, OverlapError,
-                     ParameterError)
+from .errors import (GranflowError, InelasticCollapse, NoSteadyStateWarning,
+                     OverlapError, ParameterError)
 from .initial import initial_state
 from .io import RunFileError, load
 from .integrators import EventDriven, Integrator, Retrospective
@@ -19,15 +19,15 @@ from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
 from .state import State
-from . import io, observables, statistics, testing
+from . import equilibration, io, observables, statistics, testing
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
-    "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
+    "NoSteadyStateWarning", "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
     "Retrospective",
-    "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "initial_state",
-    "io", "load", "observables", "register", "statistics", "testing", "time_to_contact",
+    "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "equilibration",
+    "initial_state", "io", "load", "observables", "register", "statistics", "testing", "time_to_contact",
 ]

@@ -32,3 +32,9 @@ class InelasticCollapse(GranflowError, RuntimeError):
         self.time = time
         self.particles = tuple(int(p) for p in particles)
         self.collisions = int(collisions)
+
+
+class NoSteadyStateWarning(UserWarning):
+    """A run was asked to find a steady state that its scene cannot reach (an elastic
+    rule under shear heats without bound; an inelastic one without shear cools
+    towards rest). The run goes on; its results are flagged."""

@@ -1,8 +1,11 @@
 """``Results``: what a run measured, by name, each with its standard error.
 
 ``NAMES`` is the one table that maps the short public names (``sim.results["S"]``,
-``granflow summary``, the ``/results`` group of the HDF5 file) onto the observables'
-own result keys. Sign conventions (docs/conventions.md): ``sxx``, ``syy`` are the
+``granflow summary``, the ``/results`` group of the HDF5 file) onto the built-in
+observables' own result keys. The scalar results of any other observable (a plugin's,
+a user's) are published under their own key when it is the observable's name
+(``res["abs_vy"]`` for an observable named "abs_vy" with a result "abs_vy"), else as
+"<observable name>.<key>" (``publish``); they can be a target error as well. Sign conventions (docs/conventions.md): ``sxx``, ``syy`` are the
 diagonal components of the pressure tensor P (positive in compression, as the paper's
 sigma_xx with p = (sigma_xx + sigma_yy) / 2); ``sxy = -P_xy`` and ``syx = -P_yx`` are
 the shear stresses with the paper's sign (positive for a positive shear rate).
@@ -64,6 +67,42 @@ NAMES = {
 
 #: run counters reported next to the estimates (exact numbers, no error)
 INFO_KEYS = ("collisions", "strain", "wall_s")
+#: the observables whose results ``NAMES`` names
+BUILTIN_OBSERVABLES = frozenset(obs for obs, _, _ in NAMES.values())
+
+
+def publish(observable, key):
+    """Public name of result ``key`` of an observable named ``observable`` that is not
+    in ``NAMES``."""
+    return key if key == observable else f"{observable}.{key}"
+
+
+def locate(name):
+    """(observable name, result key, description) of the public ``name``."""
+    if name in NAMES:
+        return NAMES[name]
+    observable, dot, key = name.partition(".")
+    return (observable, key if dot else name, "")
+
+
+def names_of(observables):
+    """The public names ``observables`` publish, for messages: every ``NAMES`` entry
+    of theirs, and "<name>[.<key>]" for each other observable."""
+    have = {o.name for o in observables}
+    return ([n for n, (obs, _, _) in NAMES.items() if obs in have]
+            + [f"{o.name}[.<key>]" for o in observables
+               if o.name not in BUILTIN_OBSERVABLES])
+
+
+def measurable(name, observables):
+    """Whether ``observables`` (a list) publish the result ``name``: a ``NAMES`` entry
+    whose observable is there, or "<name>" / "<name>.<key>" of another one there (its
+    keys are known only once it has results)."""
+    have = {o.name for o in observables}
+    if name in NAMES:
+        return NAMES[name][0] in have
+    observable = name.partition(".")[0]
+    return observable in have and observable not in BUILTIN_OBSERVABLES
 
 
 class Results(Mapping):
@@ -109,6 +148,13 @@ class Results(Mapping):
             if obs in raw and key in raw[obs]:
                 estimates[name] = raw[obs][key]
                 units[name] = by_name[obs].unit(key)
+        for obs in raw:
+            if obs in BUILTIN_OBSERVABLES:
+                continue
+            for key, est in raw[obs].items():
+                if np.ndim(est.value) == 0:
+                    estimates[publish(obs, key)] = est
+                    units[publish(obs, key)] = by_name[obs].unit(key)
         hists = {o.name: o.histograms(cut) for o in sampled}
         return cls(estimates, units, {**info, "cut": int(cut)}, raw,
                    {k: v for k, v in hists.items() if v}, path)
@@ -151,7 +197,7 @@ class Results(Mapping):
 
     def to_frame(self):
         """A pandas DataFrame, one row per result (value, error, units, n_samples,
-        cut, n_effective, converged). Needs pandas (``pip install pandas``)."""
+        cut, n_effective, converged, trending). Needs pandas (``pip install pandas``)."""
         try:
             import pandas as pd
         except ImportError:
@@ -160,7 +206,7 @@ class Results(Mapping):
         rows = {name: {"value": float(e.value), "error": float(e.error),
                        "units": self.units.get(name, "1"), "n_samples": e.n_samples,
                        "cut": e.cut, "n_effective": e.n_effective,
-                       "converged": e.converged}
+                       "converged": e.converged, "trending": e.trending}
                 for name, e in self._estimates.items()}
         return pd.DataFrame.from_dict(rows, orient="index")
 
@@ -169,7 +215,12 @@ class Results(Mapping):
         run counters."""
         lines = [f"{'result':<22} {'value':>13} {'error':>11}  units"]
         for name, e in self._estimates.items():
-            flag = "" if e.converged or not math.isfinite(e.error) else "  (error is a lower bound)"
+            if e.trending:
+                flag = "  (still drifting: no steady value)"
+            elif not e.converged and math.isfinite(e.error):
+                flag = "  (error is a lower bound)"
+            else:
+                flag = ""
             lines.append(f"{name:<22} {_num(e.value):>13} {_num(e.error):>11}  "
                          f"{self.units.get(name, '1')}{flag}")
         lines.append("")

@@ -7,21 +7,23 @@ A run has two phases.
 
 1. **Equilibration** (not observed). ``equilibrate=<strain>`` runs that strain, in
    pieces of at most ``EQUILIBRATE_CHUNK``. ``equilibrate="auto"`` runs pieces of
-   ``EQUILIBRATE_CHUNK`` strain, taking a cheap probe of the granular temperature T and
-   of the per-snapshot order parameter S every ``sample_every``, and stops when both
-   series look stationary: after at least ``EQUILIBRATE_MIN`` strain, the larger MSER
-   cut of the two (``statistics.steady_state_start``) lies in the first third of the
-   probes (a transient still under way puts the cut at the end of the MSER search
-   range, half the series). It gives up after ``EQUILIBRATE_CAP`` strain and says so
-   (``info["steady"]`` False); the measurement's own MSER cut then still applies.
+   ``EQUILIBRATE_CHUNK`` strain and stops when probes of T and S are stationary
+   (``granflow.equilibration``: no transient, no drift). It gives up after
+   ``EQUILIBRATE_CAP`` strain and says why (``info["steady"]`` False,
+   ``info["steady_note"]``); the measurement's own MSER cut then still applies. A scene
+   that has no steady state (an elastic rule under shear, an inelastic one without)
+   is said so before anything runs (``NoSteadyStateWarning``); "auto" then does not
+   search for one and the measurement starts at once.
 2. **Measurement**: the observables are started on the state after equilibration and
    fed one interval of ``sample_every`` at a time (the protocol of
    ``granflow.observables.base``), up to ``strain``. With ``target_error`` (result
    name -> standard error) the run checks every ``TARGET_CHECK`` samples and stops as
-   soon as every named error is reached: relative to the value for results with units
-   (T, p, nu, ...), absolute for dimensionless ones (S, theta_p, ratios), and only
-   where the blocking found its plateau (``Estimate.converged``). Whether the target
-   or the strain ended the run is ``info["stopped_by"]``.
+   soon as every named error is reached (``target_status``): relative to the value for
+   results with units (T, p, nu, ...), absolute for dimensionless ones (S, theta_p,
+   ratios), and only where the error can be trusted (the blocking found its plateau and
+   the series does not trend, ``Estimate.trusted``). Whether the target or the strain
+   ended the run is ``info["stopped_by"]``; which target is not met, and why, is
+   ``info["target_unmet"]``. The progress line shows the same test.
 
 With ``out`` the whole run file (``granflow.io``) is rewritten atomically at the
 start, every ``checkpoint_every`` wall-clock seconds and at the end. Every decision
@@ -32,21 +34,18 @@ any checkpoint is bit for bit the run that was never stopped.
 import math
 import os
 import time
+import warnings
 
 import attrs
-import numpy as np
 
-from . import statistics
+from . import equilibration
 from ._validate import non_negative, positive
-from .errors import ParameterError
+from .equilibration import EQUILIBRATE_CAP, EQUILIBRATE_CHUNK, EQUILIBRATE_MIN
+from .errors import NoSteadyStateWarning, ParameterError
 from .observables.driver import observe_interval
-from .observables.kinematics import temperatures, total_temperature
 from .progress import ProgressBar
-from .results import NAMES, Results
+from .results import BUILTIN_OBSERVABLES, NAMES, Results, locate, measurable, names_of
 
-EQUILIBRATE_CHUNK = 2.0   # strain per equilibration piece (and between "auto" tests)
-EQUILIBRATE_MIN = 4.0     # strain: "auto" never calls a shorter run steady
-EQUILIBRATE_CAP = 200.0   # strain: "auto" gives up after this much
 TARGET_CHECK = 16         # samples between target-error checks
 CHECKPOINT_EVERY = 30.0   # default wall-clock seconds between writes of the run file
 
@@ -61,13 +60,8 @@ def _target(target_error):
     if not isinstance(target_error, dict):
         raise ParameterError(f"target_error must be a dict name -> error, got "
                              f"{target_error!r}")
-    out = {}
-    for name, err in target_error.items():
-        if name not in NAMES:
-            raise ParameterError(f"target_error names unknown result {name!r}; known: "
-                                 f"{', '.join(NAMES)}")
-        out[name] = positive(f"target_error[{name!r}]", err)
-    return out
+    return {str(name): positive(f"target_error[{name!r}]", err)
+            for name, err in target_error.items()}
 
 
 @attrs.define
@@ -112,9 +106,9 @@ class RunSettings:
 class RunProgress:
     """Where a run stands (all of it is checkpointed). ``phase``: "equilibrate",
     "measure" or "done"; equilibration pieces done, probes of T and S, strain run,
-    whether "auto" found a steady state and from which strain; measured samples;
-    engine collision count when the measurement started; wall-clock seconds; what
-    stopped the run."""
+    whether "auto" found a steady state, from which strain, and if not why
+    (``steady_note``); measured samples; engine collision count when the measurement
+    started; wall-clock seconds; what stopped the run."""
 
     phase: str = "equilibrate"
     eq_chunks: int = 0
@@ -123,6 +117,7 @@ class RunProgress:
     eq_strain: float = 0.0
     steady: object = None
     steady_from: float = math.nan
+    steady_note: str = ""
     samples: int = 0
     collisions_start: int = 0
     wall_s: float = 0.0
@@ -132,12 +127,35 @@ class RunProgress:
         return attrs.asdict(self)
 
 
-def _probe(state, scene):
-    """(T, S) of one snapshot: the cheap equilibration probes."""
-    tx, ty, tw = temperatures(state, scene)
-    t = total_temperature(tx, ty, tw, type(scene.shape).rotating)
-    th = 2.0 * np.asarray(state.angles)
-    return t, math.hypot(float(np.mean(np.cos(th))), float(np.mean(np.sin(th))))
+def target_status(targets, estimates, units):
+    """name -> "" if the target error of that result is reached, else why not.
+
+    ``targets``: name -> error; ``estimates``: name -> ``Estimate``; ``units``: name ->
+    units ("1" = dimensionless: the error is absolute, else relative to the value).
+    """
+    out = {}
+    for name, goal in targets.items():
+        est = estimates.get(name)
+        if est is None:
+            out[name] = "not measured yet"
+            continue
+        err, value = float(est.error), float(est.value)
+        relative = units[name] != "1"
+        have = err / abs(value) if relative and value != 0.0 else err
+        text = f"{100 * have:.2g}%" if relative else f"{have:.2g}"
+        want = f"{100 * goal:.2g}%" if relative else f"{goal:.2g}"
+        if not (math.isfinite(err) and math.isfinite(value)):
+            out[name] = "no finite estimate yet"
+        elif est.trending:
+            out[name] = f"error {text}, but the series is still drifting (no steady value)"
+        elif not est.converged:
+            out[name] = (f"error {text} is a lower bound: the blocking found no plateau "
+                         "(the run is short for its correlation time)")
+        elif have > goal:
+            out[name] = f"error {text} > target {want}"
+        else:
+            out[name] = ""
+    return out
 
 
 class Run:
@@ -147,6 +165,15 @@ class Run:
         names = [o.name for o in observables]
         if len(set(names)) != len(names):
             raise ParameterError(f"observables must have distinct names, got {names}")
+        for o in observables:
+            if o.name in NAMES and o.name not in BUILTIN_OBSERVABLES:
+                raise ParameterError(f"observable name {o.name!r} is the name of a built-in "
+                                     "result: choose another name")
+            if not o.applies_to(simulation.scene):
+                raise ParameterError(
+                    f"{type(o).__name__} does not apply to this scene ({simulation.scene.shape!r}"
+                    " has no orientation): leave it out (observables.paper(scene) "
+                    "chooses those that apply)")
         self.simulation = simulation
         self.observables = list(observables)
         self.settings = settings
@@ -157,11 +184,11 @@ class Run:
 
     # -- settings ---------------------------------------------------------------------
     def _check_targets(self):
-        have = {o.name for o in self.observables}
         for name in self.settings.target_error:
-            if NAMES[name][0] not in have:
-                raise ParameterError(f"target_error names {name!r}, but no observable "
-                                     f"{NAMES[name][0]!r} is measured")
+            if not measurable(name, self.observables):
+                raise ParameterError(f"target_error names {name!r}, which this run does "
+                                     "not measure; it measures: "
+                                     f"{', '.join(names_of(self.observables))}")
 
     def extend(self, strain=None, equilibrate=None, sample_every=None, target_error=None,
                checkpoint_every=None, out=None):
@@ -206,6 +233,10 @@ class Run:
         self._coll0 = self.simulation.counters["collisions"]
         self._eq0 = self.progress.eq_strain  # equilibration strain before this session
         self._bar = ProgressBar(progress)
+        possible, why = equilibration.steady_state_possible(self.simulation.scene)
+        if not possible and self.progress.phase != "done":
+            warnings.warn(f"{why}; results are measured anyway and drift",
+                          NoSteadyStateWarning, stacklevel=3)
         try:
             self._write(force=True)
             while self.progress.phase == "equilibrate":
@@ -225,22 +256,22 @@ class Run:
     def _equilibrate_piece(self):
         s, p, sim = self.settings, self.progress, self.simulation
         if s.equilibrate == "auto":
+            possible, why = equilibration.steady_state_possible(sim.scene)
+            if not possible:
+                p.steady, p.steady_note = False, why
+                self._begin_measurement()
+                return
             per = max(1, int(round(EQUILIBRATE_CHUNK / s.sample_every)))
             dt = s.sample_every / self.rate
             for _ in range(per):
                 sim.advance(dt, record=False)
-                t, order = _probe(sim.state, sim.scene)
+                t, order = equilibration.probe(sim.state, sim.scene)
                 p.eq_T.append(t)
                 p.eq_S.append(order)
             p.eq_chunks += 1
-            n = len(p.eq_T)
-            p.eq_strain = n * s.sample_every
-            cut = max(statistics.steady_state_start(np.array(p.eq_T)),
-                      statistics.steady_state_start(np.array(p.eq_S)))
-            if p.eq_strain >= EQUILIBRATE_MIN - 1e-9 and cut <= n / 3:
-                p.steady, p.steady_from = True, cut * s.sample_every
-            elif p.eq_strain >= EQUILIBRATE_CAP - 1e-9:
-                p.steady = False
+            p.eq_strain = len(p.eq_T) * s.sample_every
+            p.steady, p.steady_from, p.steady_note = equilibration.verdict(
+                p.eq_T, p.eq_S, p.eq_strain, s.sample_every)
             self._show("equilibrating", p.eq_strain, None)
             if p.steady is not None:
                 self._begin_measurement()
@@ -291,24 +322,28 @@ class Run:
         by_name = {o.name: o for o in self.observables if o.n_samples}
         cache, out = {}, {}
         for name in names:
-            obs, key, _ = NAMES[name]
+            obs, key, _ = locate(name)
             if obs in by_name:
                 if obs not in cache:
                     cache[obs] = by_name[obs].result(cut)
-                out[name] = cache[obs][key]
+                if key in cache[obs]:
+                    out[name] = cache[obs][key]
         return out
+
+    def target_status(self, cut=None):
+        """name -> "" if its ``target_error`` is reached, else why not (the module
+        function ``target_status`` on the samples so far)."""
+        targets = self.settings.target_error
+        return target_status(targets, self.current(list(targets), cut),
+                             self._units(list(targets)))
 
     def target_met(self):
         """Whether every ``target_error`` is reached (see the module docstring)."""
-        targets = self.settings.target_error
-        units = {o.name: o for o in self.observables}
-        for name, est in self.current(list(targets)).items():
-            obs, key, _ = NAMES[name]
-            err = float(est.error)
-            scale = abs(float(est.value)) if units[obs].unit(key) != "1" else 1.0
-            if not (est.converged and math.isfinite(err) and err <= targets[name] * scale):
-                return False
-        return True
+        return not any(self.target_status().values())
+
+    def _units(self, names):
+        by_name = {o.name: o for o in self.observables}
+        return {n: by_name[locate(n)[0]].unit(locate(n)[1]) for n in names}
 
     def _show(self, phase, done, total):
         if not self._bar.due():
@@ -325,12 +360,26 @@ class Run:
                 eta = (now - t0) / (p.samples - n0) * (self.settings.total_samples
                                                        - p.samples)
                 at_most = bool(self.settings.target_error)  # it may stop sooner
-            for name, est in self.current(["S", "T"]).items():
-                if name == "T":
-                    errors[name] = f"{100 * est.error / abs(est.value):.2g}%"
-                else:
-                    errors[name] = f"{est.error:.2g}"
+            errors = self._progress_errors()
         self._bar.update(phase, done, total, rate, eta, errors, at_most)
+
+    def _progress_errors(self):
+        """name -> text of the progress line: the target errors with the stopping
+        rule's verdict ("met", or why not), else the errors of S and T."""
+        targets = self.settings.target_error
+        if targets:
+            return {name: ("met" if not why else why.split(":")[0])
+                    for name, why in self.target_status().items()}
+        names = [n for n in ("S", "T") if measurable(n, self.observables)]
+        units = self._units(names)
+        out = {}
+        for name, est in self.current(names).items():
+            if units[name] != "1" and est.value:
+                text = f"{100 * est.error / abs(est.value):.2g}%"
+            else:
+                text = f"{est.error:.2g}"
+            out[name] = text + ("" if est.trusted else " (lower bound)")
+        return out
 
     def _equilibration_eta(self, now, done, total):
         """(seconds left for the whole run, whether that is an upper bound), from the
@@ -351,6 +400,7 @@ class Run:
         """The run counters and how equilibration and stopping went (JSON-able)."""
         s, p, sim = self.settings, self.progress, self.simulation
         measuring = p.phase != "equilibrate"
+        unmet = self.target_status() if (s.target_error and p.samples) else None
         return {"collisions": int(sim.counters["collisions"] - p.collisions_start)
                 if measuring else 0,
                 "strain": p.samples * s.sample_every, "wall_s": round(self._wall(), 3),
@@ -358,10 +408,11 @@ class Run:
                 "time": sim.time, "equilibrate": s.equilibrate,
                 "equilibrate_strain": p.eq_strain,
                 "steady": p.steady if s.equilibrate == "auto" else None,
-                "steady_from": p.steady_from, "phase": p.phase,
-                "stopped_by": p.stopped_by,
-                "target_met": self.target_met() if (s.target_error and p.samples)
-                else None}
+                "steady_from": p.steady_from, "steady_note": p.steady_note,
+                "phase": p.phase, "stopped_by": p.stopped_by,
+                "target_met": None if unmet is None else not any(unmet.values()),
+                "target_unmet": None if unmet is None else
+                {k: v for k, v in unmet.items() if v}}
 
     def _results(self):
         return Results.from_observables(self.observables, self.info(), path=self.out)
@@ -382,11 +433,11 @@ class Run:
         self._written = time.monotonic()
 
 
-def default_observables():
-    """The paper's set (``granflow.observables.paper()``)."""
+def default_observables(scene=None):
+    """The paper's set for ``scene`` (``granflow.observables.paper(scene)``)."""
     from .observables import paper
 
-    return paper()
+    return paper(scene)
 
 
 def check_new_file(out):
@@ -399,4 +450,4 @@ def check_new_file(out):
 
 __all__ = ["CHECKPOINT_EVERY", "EQUILIBRATE_CAP", "EQUILIBRATE_CHUNK", "EQUILIBRATE_MIN",
            "Run", "RunProgress", "RunSettings", "TARGET_CHECK",
-           "check_new_file", "default_observables"]
+           "check_new_file", "default_observables", "target_status"]

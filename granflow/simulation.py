@@ -98,7 +98,7 @@ class Simulation:
         target_error: result name -> standard error to stop at (relative for results
         with units such as T, absolute for dimensionless ones such as S). progress: a
         status line on stderr if it is a terminal. observables: default those of the
-        constructor, else ``granflow.observables.paper()``.
+        constructor, else ``granflow.observables.paper(scene)``.
 
         Calling ``run`` again continues the same run (longer ``strain``, another
         ``target_error``); a Simulation from ``granflow.load(path).simulation()``
@@ -110,7 +110,7 @@ class Simulation:
         if self._run is None:
             check_new_file(out)
             obs = observables if observables is not None else self.observables
-            obs = default_observables() if obs is None else list(obs)
+            obs = default_observables(self.scene) if obs is None else list(obs)
             settings = RunSettings.checked(
                 strain, "auto" if equilibrate is None else equilibrate,
                 0.1 if sample_every is None else sample_every, target_error,

@@ -41,7 +41,20 @@ This module does the two things every reported number needs:
    (tests/test_statistics.py): the estimate is within about 5 % of the exact standard
    error on average, with a scatter of 1 / sqrt(2 (n_k - 1)) from the block count.
 
-``mean_with_error`` combines the two; ``function_of_means`` gives f(<x>, <y>, ...) with
+3. **Trend test** (``trend``): a series that still drifts after the cut (a run that
+   keeps heating, say) has no steady mean, whatever its MSER cut and blocking say. The
+   tail after the cut is split into halves with means m_1, m_2 and blocking errors
+   e_1, e_2; the drift is z = |m_2 - m_1| / sqrt(e_1^2 + e_2^2). For a stationary
+   series z is about |N(0, 1)| (a little wider, since each e_k is itself estimated
+   from a few blocks), so z > ``TREND_Z`` = 4 marks the series as trending. Measured
+   on AR(1) series (integrated correlation time tau; tests/test_statistics.py): false
+   alarms in 0.1 % of tails 50 tau or longer, 4 % of tails of 10 tau and 10 % of tails
+   of 4 tau (where the blocking errors of the halves are themselves lower bounds, and
+   the tail is too short to tell a drift from a slow fluctuation). A drift of the
+   tail's halves by 4 of their standard errors is caught; a noiseless linear ramp gives
+   z = 6.5.
+
+``mean_with_error`` combines them; ``function_of_means`` gives f(<x>, <y>, ...) with
 an error by the delta method (blocking of the linearised series, so correlations between
 the series and in time are included).
 """
@@ -54,6 +67,8 @@ import numpy as np
 MIN_BLOCKS = 8       # blocking levels with fewer blocks are not used
 MIN_SAMPLES = 16     # below this, blocking is not attempted (naive error, converged=False)
 MSER_BATCH = 5       # the batch size of MSER-5
+TREND_Z = 4.0        # drift between the tail's halves, in standard errors, called a trend
+TREND_MIN = 2 * MIN_SAMPLES   # shorter tails are not tested for a trend
 
 
 @attrs.frozen
@@ -64,7 +79,9 @@ class Estimate:
     used after the cut; cut: samples dropped at the start; n_effective: number of
     effectively independent samples, var(x) / error^2 (nan for derived quantities
     where it is undefined); converged: False if the blocking found no plateau (the
-    error is then a lower bound) or the series was too short for blocking.
+    error is then a lower bound) or the series was too short for blocking; trending:
+    True if the series still drifts after the cut (``trend``): there is then no steady
+    value, and the error bar means nothing.
     """
 
     value: object
@@ -73,10 +90,25 @@ class Estimate:
     cut: int = 0
     n_effective: float = math.nan
     converged: bool = True
+    trending: bool = False
+
+    @property
+    def trusted(self):
+        """True if the error bar is an estimate of the standard error: the blocking
+        converged and the series does not trend."""
+        return bool(self.converged) and not bool(self.trending)
+
+    def attributes(self):
+        """The flags and counts of this estimate as plain values (the attributes of a
+        result in the run file, docs/format.md)."""
+        return {"n_samples": int(self.n_samples), "cut": int(self.cut),
+                "n_effective": float(self.n_effective), "converged": bool(self.converged),
+                "trending": bool(np.any(self.trending))}
 
     def __str__(self):
         if np.ndim(self.value) == 0:
-            return f"{self.value:.6g} +- {self.error:.2g}"
+            flag = " (trending)" if self.trending else ""
+            return f"{self.value:.6g} +- {self.error:.2g}{flag}"
         return f"{np.asarray(self.value)!r} +- {np.asarray(self.error)!r}"
 
 
@@ -130,6 +162,27 @@ def steady_state_start(x, batch=MSER_BATCH):
     ss = s2[d] - s1[d] ** 2 / k
     mser = np.maximum(ss, 0.0) / k ** 2
     return int(d[np.argmin(mser)]) * batch
+
+
+def trend(x):
+    """(drift z, trending) of a steady-state tail ``x`` (module docstring, item 3).
+
+    z = |m_2 - m_1| / sqrt(e_1^2 + e_2^2) between the means of the two halves;
+    trending = z > ``TREND_Z``. Tails shorter than ``TREND_MIN`` samples, or constant
+    ones, give (nan, False): nothing can be told.
+    """
+    x = _as_series(x)
+    n = len(x)
+    if n < TREND_MIN or not np.all(np.isfinite(x)):
+        return math.nan, False
+    h = n // 2
+    m1, e1 = block_error(x[:h])
+    m2, e2 = block_error(x[n - h:])
+    scale = math.hypot(e1, e2)
+    if not scale > 0.0:
+        return (0.0, False) if m1 == m2 else (math.inf, True)
+    z = abs(m2 - m1) / scale
+    return z, bool(z > TREND_Z)
 
 
 def blocking(x):
@@ -214,7 +267,7 @@ def mean_with_error(x, cut="auto"):
         neff = float(np.var(tail, ddof=1)) / b.stderr ** 2
     elif n > 1 and b.stderr == 0:
         neff = float(n)
-    return Estimate(b.mean, b.stderr, n, c, neff, b.converged)
+    return Estimate(b.mean, b.stderr, n, c, neff, b.converged, trend(tail)[1])
 
 
 def _call(f, args):
@@ -269,4 +322,4 @@ def function_of_means(f, series, cut="auto", step=1e-6):
         return Estimate(value, math.nan, nt, c, math.nan, False)
     lin = (x - mu) @ grad
     b = blocking(lin)
-    return Estimate(value, b.stderr, nt, c, math.nan, b.converged)
+    return Estimate(value, b.stderr, nt, c, math.nan, b.converged, trend(lin)[1])

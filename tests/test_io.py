@@ -64,7 +64,7 @@ def test_file_holds_scene_settings_series_results_and_checkpoint(tmp_path):
         assert f["observables/order/histograms/P_theta/density"].shape == (36,)
         assert f["observables/profiles/results/v_x"].shape == (10,)
         assert len(f["equilibration/T"]) == res.info["equilibrate_strain"] / 0.1
-        assert "pos" in f["checkpoint/engine"] and "series/T" in f[
+        assert "pos" in f["checkpoint/engine"] and "series/slab_n" in f[
             "checkpoint/observables/temperature"]
         assert f["state/positions"].shape == (40, 2)
     back = gf.load(path)

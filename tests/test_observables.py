@@ -154,13 +154,43 @@ def test_temperatures_of_a_hand_made_field_remove_the_linear_profile_exactly():
     assert ty == pytest.approx(2.0 * np.sum(fy ** 2) / dof, rel=1e-12)
     assert tw == pytest.approx(shape.moment_of_inertia * np.sum((h - h.mean()) ** 2) / (n - 1),
                                rel=1e-12)
-    o = feed(obs.GranularTemperature(slabs=slabs), scene, [st, st])
+    o = feed(obs.GranularTemperature(slabs=slabs, mean="snapshot"), scene, [st, st])
     r = o.result(cut=0)
     assert r["T"].value == pytest.approx((tx + ty + tw) / 3, rel=1e-12)
     assert r["T_x_over_T"].value == pytest.approx(3 * tx / (tx + ty + tw), rel=1e-9)
     # without the local mean only the imposed profile is removed: the slab offsets heat
-    tx0, _, _ = kinematics.temperatures(st, scene, slabs, local_mean=False)
+    tx0, _, _ = kinematics.temperatures(st, scene, slabs, mean="imposed")
     assert tx0 == pytest.approx(2.0 * np.sum((offsets[b, 0] + fx) ** 2) / n, rel=1e-12)
+
+
+def test_the_run_mean_keeps_collective_fluctuations_that_snapshot_means_remove():
+    """Two snapshots whose slabs move by +o_b and -o_b: the run's mean profile is the
+    imposed one (c_b = 0), so the paper's T_x holds o_b^2, which each snapshot's slab
+    means would remove; omega' is about the run's mean spin, not each snapshot's."""
+    rng = np.random.default_rng(11)
+    n, box, slabs, rate = 300, (20.0, 25.0), 10, 1.3
+    shape = gf.FusedDisks.dumbbell(0.5, mass=1.5)
+    scene = sheared_scene(shape=shape, rate=rate)
+    pos = rng.uniform(0, 1, (n, 2)) * box
+    fx, b = fluctuation_field(rng, pos[:, 1], box[1], slabs)
+    fy, _ = fluctuation_field(rng, pos[:, 1], box[1], slabs, scale=0.5)
+    o = rng.normal(size=slabs)
+    spin = rng.normal(size=n)
+    states = [make_state(pos, np.column_stack([rate * (pos[:, 1] - box[1] / 2)
+                                               + sign * o[b] + fx, fy]),
+                         omegas=spin + sign * 0.7, box=box) for sign in (1.0, 1.0, -1.0)]
+    res = feed(obs.GranularTemperature(slabs=slabs), scene, states).result(cut=0)
+    tx = np.mean([1.5 * np.sum((sign * o[b] + fx) ** 2) / n for sign in (1.0, -1.0)])
+    assert res["T_x"].value == pytest.approx(tx, rel=1e-12)
+    assert res["T_y"].value == pytest.approx(1.5 * np.sum(fy ** 2) / n, rel=1e-12)
+    mean_spin = spin.mean()
+    tw = np.mean([np.sum((spin + sign * 0.7 - mean_spin) ** 2) for sign in (1.0, -1.0)])
+    assert res["T_w"].value == pytest.approx(shape.moment_of_inertia * tw / n, rel=1e-12)
+    snap = feed(obs.GranularTemperature(slabs=slabs, mean="snapshot"), scene,
+                states).result(cut=0)
+    assert snap["T_x"].value == pytest.approx(1.5 * np.sum(fx ** 2) / (n - slabs),
+                                              rel=1e-12)
+    assert snap["T_x"].value < 0.9 * res["T_x"].value
 
 
 def test_disks_have_two_degrees_of_freedom():
@@ -169,9 +199,16 @@ def test_disks_have_two_degrees_of_freedom():
     scene = sheared_scene(shape=gf.Disk(), rate=0.0)
     pos = rng.uniform(0, 10, (n, 2))
     st = make_state(pos, rng.normal(size=(n, 2)), omegas=rng.normal(size=n), box=(10, 10))
-    o = feed(obs.GranularTemperature(local_mean=False), scene, [st, st])
+    o = feed(obs.GranularTemperature(mean="imposed"), scene, [st, st])
     r = o.result(cut=0)
     assert r["T"].value == pytest.approx(0.5 * (r["T_x"].value + r["T_y"].value))
+    assert "T_w" not in r and "T_w_over_T" not in r         # disks do not spin
+    assert not obs.OrientationalOrder().applies_to(scene)
+    assert [type(x).__name__ for x in obs.paper(scene)] == [
+        type(x).__name__ for x in obs.paper()
+        if type(x).__name__ not in ("OrientationalOrder", "MeanAngularVelocity")]
+    d = feed(obs.VelocityDistribution(), scene, [st, st]).result(cut=0)
+    assert sorted(d) == ["kurtosis_x", "kurtosis_y", "skewness_x", "skewness_y"]
 
 
 def test_velocity_distribution_moments_of_gaussian_and_uniform_fields():
@@ -203,15 +240,17 @@ def test_velocity_distribution_moments_of_gaussian_and_uniform_fields():
         pdf = np.exp(-hist.centres ** 2 / 2) / math.sqrt(2 * math.pi)
         assert np.max(np.abs(hist.density - pdf)) < 0.03     # bins of 0.25: sd <= 0.018
     uniform = states(lambda s: rng.uniform(-1, 1, s))
-    u = feed(obs.VelocityDistribution(local_mean=False), scene, uniform)
-    ru = u.result(cut=0)
-    # uniform: excess kurtosis -1.2 (sd of the estimate ~ sqrt(0.23 / N_tot) = 0.003);
-    # omega' about the snapshot mean of N values: -1.2 (1 - 2 / N) to O(1 / N^2)
-    assert ru["kurtosis_x"].value == pytest.approx(-1.2, abs=0.015)
-    assert ru["kurtosis_w"].value == pytest.approx(-1.2 * (1 - 2 / n), abs=0.015)
-    # slab means of ~50 bodies pull a non-Gaussian kurtosis to the Gaussian by ~2 / n_b
-    rl = feed(obs.VelocityDistribution(), scene, uniform).result(cut=0)
+    # uniform: excess kurtosis -1.2 (sd of the estimate ~ sqrt(0.23 / N_tot) = 0.003),
+    # about the imposed profile and about the run's means (N_tot values: no shrinkage)
+    for mean in ("imposed", "run"):
+        ru = feed(obs.VelocityDistribution(mean=mean), scene, uniform).result(cut=0)
+        assert ru["kurtosis_x"].value == pytest.approx(-1.2, abs=0.015)
+        assert ru["kurtosis_w"].value == pytest.approx(-1.2, abs=0.015)
+    # each snapshot's slab means of ~50 bodies pull a non-Gaussian kurtosis to the
+    # Gaussian by ~2 / n_b; omega about each snapshot's mean of N: -1.2 (1 - 2 / N)
+    rl = feed(obs.VelocityDistribution(mean="snapshot"), scene, uniform).result(cut=0)
     assert rl["kurtosis_x"].value == pytest.approx(-1.2 * (1 - 2 * 10 / n), abs=0.015)
+    assert rl["kurtosis_w"].value == pytest.approx(-1.2 * (1 - 2 / n), abs=0.015)
 
 
 # -- log observables -------------------------------------------------------------------
@@ -244,7 +283,13 @@ def test_stress_from_a_synthetic_log_and_a_hand_made_state():
     r = o.result(cut=0)
     col = {ab: np.sum(sep[:, "xy".index(ab[0])] * imp[:, "xy".index(ab[1])]) / (area * dt)
            for ab in ("xx", "xy", "yx", "yy")}
-    f = n / (n - slabs) / area
+    # about the run's mean profile (the imposed one here) with N degrees of freedom;
+    # about each snapshot's slab means with N - slabs
+    snap = feed(obs.Stress(slabs=slabs, mean="snapshot"), scene, [st, st], [log],
+                duration=dt).result(cut=0)
+    assert snap["P_kin_xx"].value == pytest.approx(np.sum(fx * fx) / (n - slabs) * n / area,
+                                                   rel=1e-12)
+    f = 1.0 / area
     kin = {"xx": f * np.sum(fx * fx), "xy": f * np.sum(fx * fy), "yy": f * np.sum(fy * fy)}
     for ab in ("xx", "xy", "yx", "yy"):
         assert r[f"P_col_{ab}"].value == pytest.approx(col[ab], rel=1e-12)
@@ -329,11 +374,10 @@ def test_profiles_sum_to_the_box_values():
     for ab in ("xx", "xy", "yx", "yy"):
         sp = p.series()[f"c{ab}"].mean(axis=1)
         np.testing.assert_allclose(sp, s.series()[f"col_{ab}"], rtol=1e-12, atol=1e-15)
-    # slab-summed kinetic sums and degrees of freedom give the box temperature
-    ser = p.series()
-    tx_box = feed(obs.GranularTemperature(slabs=slabs), scene, states).series()["T_x"]
-    np.testing.assert_allclose(ser["kxx"].sum(axis=1) / ser["dof"].sum(axis=1), tx_box,
-                               rtol=1e-12)
+    # the slabs' temperatures, weighted by their bodies, give the box temperature
+    tx_box = feed(obs.GranularTemperature(slabs=slabs), scene, states).result(cut=0)["T_x"]
+    bodies = rp["area_fraction"].value * p.slab_area / scene.shape.area
+    assert np.sum(rp["T_x"].value * bodies) / n == pytest.approx(tx_box.value, rel=1e-12)
     assert rp["v_x"].value.shape == (slabs,)
     assert np.all(np.isfinite(rp["T"].error))
 
@@ -348,7 +392,13 @@ def test_protocol_and_serialisation():
     with pytest.raises(RuntimeError):
         o.result()                                      # no sample yet
     back = obs.from_dict(o.to_dict())
-    assert type(back) is obs.GranularTemperature and back.slabs == 5 and back.local_mean
+    assert type(back) is obs.GranularTemperature and back.slabs == 5 and back.mean == "run"
+    # run files written before ``mean`` replaced ``local_mean``
+    old = obs.from_dict({"type": "GranularTemperature", "slabs": 5, "local_mean": True})
+    assert old.mean == "snapshot"
+    assert obs.from_dict({"type": "EnergyBalance", "slabs": 10, "local_mean": True})
+    with pytest.raises(ValueError, match="mean must be one of"):
+        obs.GranularTemperature(mean="median")
     names = [x.name for x in obs.paper()]
     assert len(set(names)) == len(names) == 10
     assert obs.paper()[0] is not obs.paper()[0]         # a fresh list each time
@@ -371,7 +421,9 @@ def test_to_hdf5_writes_series_results_and_units(tmp_path):
     with h5py.File(tmp_path / "o.h5", "r") as f:
         g = f["temperature"]
         assert g.attrs["observable"] == "GranularTemperature" and g.attrs["slabs"] == 10
-        np.testing.assert_array_equal(g["series/T"][()], t.series()["T"])
+        np.testing.assert_array_equal(g["series/T"][()], t.derived_series(3)["T"])
+        np.testing.assert_array_equal(g["series/slab_wx2"][()], t.series()["slab_wx2"])
+        assert g["series/slab_wx2"].attrs["units"] == "(D / tau)^2"
         assert g["series/T"].attrs["units"] == "m D^2 / tau^2"
         est = t.result(3)["T"]
         assert g["results/T"][()] == est.value
@@ -459,13 +511,56 @@ def test_sheared_dumbbells_satisfy_the_energy_balance():
 def test_energy_balance_in_steady_shear(aspect, phi):
     """Shear work = collisional dissipation in steady shear (REFERENCES), at a dilute and
     a dense area fraction: the ratio is 1 within 4 of its block errors (a 4-sigma bound
-    fails by chance in < 1e-4 of runs) and within 5 %."""
-    scene = gf.Scene(gf.FusedDisks.dumbbell(aspect), gf.NormalRestitution(0.8),
+    fails by chance in < 1e-4 of runs) and within 5 %.
+
+    That balance holds for any rule whose recorded losses match its impulses (the
+    dissipation Gamma is the log's energy_lost). What ties it to e = 0.8 is the law on
+    every logged collision of the measurement: each lost (1 - e)/(1 + e) J^2 K / 2 of
+    the impulse J it exchanged (granflow.testing.check_logged_restitution, to rounding),
+    so the shear work balances the dissipation the law predicts from the impulses
+    alone. (A kernel with (1 + 0.99 e) instead of (1 + e) loses 4.5 % more than that.)"""
+    import attrs
+
+    from granflow.observables.base import DISSIPATION
+    from granflow.testing import check_logged_restitution
+
+    e = 0.8
+    scene = gf.Scene(gf.FusedDisks.dumbbell(aspect), gf.NormalRestitution(e),
                      gf.LeesEdwards(1.0))
+
+    @attrs.define(eq=False, slots=False)
+    class LawDissipation(obs.Observable):
+        """Gamma_law: the dissipation rate restitution e predicts from each interval's
+        impulses, once every collision of the interval is checked against the law."""
+
+        name = "law_dissipation"
+        needs = "both"
+        units = {"Gamma_law": DISSIPATION}
+
+        def collisions(self, log, duration):
+            super().collisions(log, duration)
+            st = self.last_state  # at the start of the interval
+            # contact speeds: 4 x the largest |v| + R |w| at the interval's start (the
+            # steady state's speeds do not double within 0.5 strain), plus the images'
+            # velocity jump shear_rate x ly; check_logged_restitution's rounding term
+            # J x speed matters only for grazing contacts anyway
+            speed = 4.0 * (float(np.hypot(*st.velocities.T).max())
+                           + scene.shape.bounding_radius
+                           * float(np.abs(st.angular_velocities).max())) + st.box[1]
+            law = check_logged_restitution(scene.shape, log, e, speed)
+            self._record(Gamma_law=float(law.sum()) / (self.area * duration))
+
     sim = gf.Simulation(scene, gf.initial_state(scene, 216, phi, seed=2))
+    balance, by_law = obs.EnergyBalance(), LawDissipation()
     res = sim.run(strain=60, equilibrate=20, sample_every=0.5, progress=False,
-                  observables=[obs.EnergyBalance()])
+                  observables=[balance, by_law])
     ratio = res["energy_balance"]
     assert np.isfinite(ratio.error) and ratio.error > 0
     assert abs(ratio.value - 1.0) < 4 * ratio.error
     assert abs(ratio.value - 1.0) < 0.05
+    # the log's dissipation is the law's in every sample (each a sum of ~1e4 collision
+    # losses, each exact to ~1e-13 relative), so the ratio above is also shear work /
+    # the law's dissipation
+    gamma, gamma_law = balance.series()["Gamma"], by_law.series()["Gamma_law"]
+    assert len(gamma) == len(gamma_law) >= 100
+    np.testing.assert_allclose(gamma_law, gamma, rtol=1e-10)

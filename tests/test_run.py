@@ -90,9 +90,9 @@ def test_observables_from_the_constructor_and_bad_settings():
         sim.results
     with pytest.raises(gf.ParameterError, match="strain"):
         sim.run(progress=False)
-    with pytest.raises(gf.ParameterError, match="unknown result"):
+    with pytest.raises(gf.ParameterError, match="does not measure"):
         sim.run(strain=1, target_error={"bogus": 1}, progress=False)
-    with pytest.raises(gf.ParameterError, match="no observable"):
+    with pytest.raises(gf.ParameterError, match="does not measure"):
         sim.run(strain=1, target_error={"p": 0.1}, progress=False)
     with pytest.raises(gf.ParameterError, match="sample_every"):
         sim.run(strain=0.05, progress=False)

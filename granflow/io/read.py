@@ -50,7 +50,8 @@ def _estimate(ds):
     error = ds.attrs["error"]
     error = float(error) if np.ndim(error) == 0 else np.asarray(error)
     return Estimate(value, error, int(ds.attrs["n_samples"]), int(ds.attrs["cut"]),
-                    float(ds.attrs["n_effective"]), bool(ds.attrs["converged"]))
+                    float(ds.attrs["n_effective"]), bool(ds.attrs["converged"]),
+                    bool(ds.attrs.get("trending", False)))
 
 
 def _flat(group):

@@ -5,7 +5,7 @@ import datetime
 import h5py
 import numpy as np
 
-from ..results import NAMES
+from ..results import locate
 from .atomic import atomic_path
 from .layout import FORMAT, STATE_UNITS, VERSION, dumps
 
@@ -18,13 +18,11 @@ def _flat(group, data):
 
 def _results(group, results):
     for name, est in results.items():
-        obs, key, description = NAMES[name]
+        obs, key, description = locate(name)
         ds = group.create_dataset(name, data=np.asarray(est.value, dtype=float))
         ds.attrs.update({"error": float(est.error), "units": results.units[name],
                          "observable": obs, "key": key, "description": description,
-                         "n_samples": int(est.n_samples), "cut": int(est.cut),
-                         "n_effective": float(est.n_effective),
-                         "converged": bool(est.converged)})
+                         **est.attributes()})
 
 
 def write_run(path, run, results=None):

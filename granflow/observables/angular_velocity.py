@@ -22,6 +22,10 @@ class MeanAngularVelocity(Observable):
     needs = "snapshots"
     units = {"omega": ANGULAR_VELOCITY}
 
+    def applies_to(self, scene):
+        """Only bodies with an orientation (``Shape.oriented``)."""
+        return scene.shape.oriented
+
     def sample(self, state):
         super().sample(state)
         self._record(omega=float(np.mean(state.angular_velocities)))

@@ -114,6 +114,16 @@ class Observable(abc.ABC):
         """dict name -> ``Histogram`` (empty for observables without distributions)."""
         return {}
 
+    def derived_series(self, cut="auto"):
+        """dict key -> per-sample series computed from the recorded ones with the
+        steady-state ``cut`` (written to the run file beside them; {} by default)."""
+        return {}
+
+    def applies_to(self, scene):
+        """Whether this observable means something for ``scene`` (default True; the
+        order parameter and the mean spin need bodies with an orientation)."""
+        return True
+
     # -- checkpoint -------------------------------------------------------------------
     def state_dict(self):
         """The accumulators as a flat dict name -> numpy array ({} before ``start``).
@@ -246,9 +256,11 @@ class Observable(abc.ABC):
         """Write parameters, series, results and histograms into the h5py ``group``.
 
         Layout: attributes ``observable`` (class name), ``name``, ``needs`` and one per
-        parameter; ``time`` (sample end times); ``series/<key>`` (attribute ``units``);
+        parameter; ``time`` (sample end times); ``series/<key>`` (attribute ``units``;
+        the recorded series and the ``derived_series``);
         ``results/<key>`` holding the value, with attributes ``error``, ``units``,
-        ``n_samples``, ``cut``, ``n_effective``, ``converged``; ``histograms/<key>/``
+        ``n_samples``, ``cut``, ``n_effective``, ``converged``, ``trending``;
+        ``histograms/<key>/``
         with ``edges``, ``density``, ``error``.
         """
         group.attrs["observable"] = type(self).__name__
@@ -257,20 +269,17 @@ class Observable(abc.ABC):
         for key, value in self.parameters().items():
             group.attrs[key] = value
         group.create_dataset("time", data=self.times()).attrs["units"] = TIME
-        sg = group.create_group("series")
-        for key, value in self.series().items():
-            sg.create_dataset(key, data=value).attrs["units"] = self.unit(key)
         c = self.resolve_cut(cut)
+        sg = group.create_group("series")
+        for key, value in {**self.series(), **self.derived_series(c)}.items():
+            sg.create_dataset(key, data=value).attrs["units"] = self.unit(key)
         group.attrs["cut"] = c
         rg = group.create_group("results")
         for key, est in self.result(c).items():
             ds = rg.create_dataset(key, data=np.asarray(est.value, dtype=float))
             ds.attrs["error"] = np.asarray(est.error, dtype=float)
             ds.attrs["units"] = self.unit(key)
-            ds.attrs["n_samples"] = est.n_samples
-            ds.attrs["cut"] = est.cut
-            ds.attrs["n_effective"] = est.n_effective
-            ds.attrs["converged"] = bool(est.converged)
+            ds.attrs.update(est.attributes())
         hists = self.histograms(c)
         if hists:
             hg = group.create_group("histograms")

@@ -4,8 +4,9 @@ Per sample, the shear work per unit area and time (``collisional`` derives it ex
 
     W = -gamma (P^k_xy + P^c_yx)
 
-(P^c_yx: y-separation times x-impulse; kinetic part from the snapshot, collisional part
-from the interval's log), and Gamma = sum(energy lost) / (A t). Results: ``shear_work``,
+(P^c_yx: y-separation times x-impulse; kinetic part from the snapshot, with the
+velocities relative to the imposed profile, the frame in which this balance is exact;
+collisional part from the interval's log), and Gamma = sum(energy lost) / (A t). Results: ``shear_work``,
 ``Gamma`` and ``ratio`` = <W> / <Gamma> (delta method). ``ratio`` is nan where it is
 undefined: without shear (gamma = 0) or for an elastic rule (no dissipation, no steady
 state).
@@ -16,15 +17,12 @@ import attrs
 from ..statistics import function_of_means, mean_with_error
 from .base import DISSIPATION, Observable, nan_estimate
 from .collisional import collisional_stress, dissipation_rate
-from .kinematics import kinetic_stress
+from .kinematics import relative_velocities
 
 
 @attrs.define(eq=False, slots=False)
 class EnergyBalance(Observable):
-    """``slabs``/``local_mean``: the peculiar velocity of the kinetic stress."""
-
-    slabs: int = attrs.field(default=10, converter=int)
-    local_mean: bool = True
+    """Shear work against dissipation (no parameters)."""
 
     name = "energy_balance"
     needs = "both"
@@ -33,7 +31,8 @@ class EnergyBalance(Observable):
 
     def sample(self, state):
         super().sample(state)
-        _, kxy, _ = kinetic_stress(state, self.scene, self.slabs, self.local_mean)
+        w = relative_velocities(state, self.scene.boundary)
+        kxy = self.scene.shape.mass * float(w[:, 0] @ w[:, 1]) / self.area
         self._record(shear_work_kinetic=-self.scene.boundary.shear_rate * kxy)
 
     def collisions(self, log, duration):

@@ -1,23 +1,50 @@
-"""Velocity fluctuations of a snapshot: the shared definitions of the observables.
+"""Velocity fluctuations: the shared definitions of the observables.
 
-Peculiar velocity (used by temperatures, velocity distributions, kinetic stress and
-profiles). The box height is cut into ``bins`` equal slabs in y. For body i in slab b,
+The paper (section 3.2) defines the fluctuating velocities v'_x = v_x - <v_x>,
+v'_y = v_y, omega' = omega - <omega>, with <v_x> the local mean velocity, averaged over
+all its realisations in each of 10 bins across the channel, and <omega> the mean
+angular velocity, constant across the box. granflow cuts the box height into ``slabs``
+equal slabs in y and writes w = v - u(y) for the velocity relative to the imposed
+profile u(y) = (shear_rate (y - ly/2), 0). The peculiar velocity of body i in slab b is
 
-    v'_i = v_i - u(y_i) - <v - u>_b ,    u(y) = (shear_rate (y - ly/2), 0),
+    v'_i = w_i - c_b,
 
-where <.>_b is the mean over the bodies of slab b in the same snapshot (both
-components). The imposed linear profile u is therefore removed exactly, whatever the
-slab width, and any slab-wise deviation of the local mean velocity (an unsteady or
-inhomogeneous flow) is removed too. ``local_mean=False`` subtracts u only.
+where the mean ``c_b`` removed is chosen by ``mean``:
 
-Removing B slab means from N velocities leaves N - B degrees of freedom, so the sum of
-squares underestimates N <v'^2> by the factor (N - B) / N (about 5 % for 216 bodies in
-10 slabs). The estimators below divide by the degrees of freedom left (``dof``): for
-fluctuations that are independent with a slab-wise constant mean, m sum v'^2 / (N - B)
-is unbiased for m <v'^2>. The same holds for omega' = omega - <omega> (N - 1 dof).
+* ``"run"`` (default, the paper's): c_b = <w>_b, the mean of w over every body found in
+  slab b in every snapshot of the measurement (after the steady-state cut), so the
+  run's mean velocity profile (linear within a slab, plus the slab's mean deviation
+  from the imposed profile, close to 0 under homogeneous shear). omega' = omega -
+  <omega> with the run's mean angular velocity.
+* ``"snapshot"``: c_b the mean of w over the bodies in slab b in the same snapshot, and
+  omega about the snapshot's mean. This also removes collective fluctuations of whole
+  slabs: at area fraction 0.7, L/D 1, e 0.7, N 216 it gives T_x about 13 % below the
+  paper's definition (docs/conventions.md).
+* ``"imposed"``: c_b = 0, the imposed profile only (the frame of the exact energy
+  balance of ``EnergyBalance``); omega as for ``"run"``.
+
+Observables record, per snapshot and slab, the sums of powers of w and omega
+(``slab_sums``); ``fluctuation_sums`` turns them into sums of powers of v' and omega'
+once the run's means are known. Removing each snapshot's slab means leaves n_b - 1
+degrees of freedom in slab b (``dof``), and the estimators divide by them, so that
+m sum v'^2 / dof is unbiased for m <v'^2>; the run's means are estimated from about
+(samples x N) values, so their bias, of relative size slabs / (N x effective samples),
+is left out (dof = n_b).
 """
 
+import math
+
 import numpy as np
+
+MEANS = ("run", "snapshot", "imposed")
+POWERS = {"x": "wx", "y": "wy", "w": "om"}   # component -> prefix of its sums
+
+
+def check_mean(mean):
+    """``mean`` if it is one of ``MEANS``, else ValueError naming them."""
+    if mean not in MEANS:
+        raise ValueError(f"mean must be one of {', '.join(MEANS)}, got {mean!r}")
+    return mean
 
 
 def slab_index(y, ly, bins):
@@ -26,62 +53,115 @@ def slab_index(y, ly, bins):
     return np.minimum((y * (bins / ly)).astype(np.int64), bins - 1)
 
 
-def peculiar_velocities(state, boundary, bins=10, local_mean=True):
-    """(v' of shape (n, 2), number of slab means removed) - see the module docstring."""
+def relative_velocities(state, boundary):
+    """w = v - u(y) (n, 2): velocities relative to the imposed shear profile."""
     box = state.box
     y = np.mod(state.positions[:, 1], box[1])
-    v = np.array(state.velocities, dtype=float)
-    v[:, 0] -= boundary.streaming_velocity(y, box)
-    removed = 0
-    if local_mean and bins > 0:
-        b = slab_index(y, box[1], bins)
-        counts = np.bincount(b, minlength=bins)
-        occupied = counts > 0
-        for c in (0, 1):
-            sums = np.bincount(b, weights=v[:, c], minlength=bins)
-            means = np.where(occupied, sums / np.maximum(counts, 1), 0.0)
-            v[:, c] -= means[b]
-        removed = int(occupied.sum())
-    return v, removed
+    w = np.array(state.velocities, dtype=float)
+    w[:, 0] -= boundary.streaming_velocity(y, box)
+    return w
 
 
-def angular_fluctuations(state):
-    """omega - <omega> (the snapshot mean), one value per body."""
-    w = np.asarray(state.angular_velocities, dtype=float)
-    return w - w.mean()
+def slab_sums(state, boundary, slabs, powers=2):
+    """Per-slab sums of one snapshot: dict key -> array (slabs,).
+
+    ``n`` (bodies), ``wx1`` ... ``wxP`` and ``wy1`` ... ``wyP`` (sums of w_x^k, w_y^k,
+    k = 1 ... ``powers``), ``wxy`` (sum of w_x w_y), ``om1`` ... ``omP`` (sums of
+    omega^k).
+    """
+    w = relative_velocities(state, boundary)
+    b = slab_index(state.positions[:, 1], state.box[1], slabs)
+    om = np.asarray(state.angular_velocities, dtype=float)
+    out = {"n": np.bincount(b, minlength=slabs).astype(float),
+           "wxy": np.bincount(b, weights=w[:, 0] * w[:, 1], minlength=slabs)}
+    for prefix, x in (("wx", w[:, 0]), ("wy", w[:, 1]), ("om", om)):
+        xk = np.ones_like(x)
+        for k in range(1, powers + 1):
+            xk = xk * x
+            out[f"{prefix}{k}"] = np.bincount(b, weights=xk, minlength=slabs)
+    return out
 
 
-def temperatures(state, scene, bins=10, local_mean=True):
-    """(T_x, T_y, T_omega) of one snapshot: m sum v'_x^2 / dof, m sum v'_y^2 / dof,
-    I sum omega'^2 / (N - 1); dof = N - (slab means removed)."""
-    shape = scene.shape
-    v, removed = peculiar_velocities(state, scene.boundary, bins, local_mean)
-    n = len(v)
-    dof = max(n - removed, 1)
-    w = angular_fluctuations(state)
-    tx = shape.mass * float(np.sum(v[:, 0] ** 2)) / dof
-    ty = shape.mass * float(np.sum(v[:, 1] ** 2)) / dof
-    tw = shape.moment_of_inertia * float(np.sum(w ** 2)) / max(n - 1, 1)
-    return tx, ty, tw
+def _centres(series, mean, cut, prefix):
+    """The mean c removed from the quantity ``prefix`` (wx, wy or om): an array that
+    broadcasts against the (samples, slabs) sums."""
+    n, s1 = series["n"], series[f"{prefix}1"]
+    if mean == "snapshot":
+        if prefix == "om":   # about each snapshot's mean over all bodies
+            return (s1.sum(axis=1) / np.maximum(n.sum(axis=1), 1.0))[:, None]
+        return s1 / np.maximum(n, 1.0)
+    if prefix != "om" and mean == "imposed":
+        return np.zeros(n.shape[1])
+    tail = slice(min(cut, len(n)), None)
+    if prefix == "om":       # the run's mean angular velocity, one value for the box
+        total = n[tail].sum()
+        return np.full(n.shape[1], s1[tail].sum() / total if total else 0.0)
+    counts = n[tail].sum(axis=0)
+    return np.where(counts > 0, s1[tail].sum(axis=0) / np.maximum(counts, 1.0), 0.0)
 
 
-def total_temperature(tx, ty, tw, rotating=True):
-    """The paper's T = (T_x + T_y + T_omega) / 3; (T_x + T_y) / 2 for shapes that do not
-    rotate (``Shape.rotating`` False: a smooth disk has no rotational degree of freedom)."""
-    if rotating:
+def central_sums(series, mean, cut, prefix, power):
+    """sum over each slab of (x - c)^power, x the quantity ``prefix`` (samples, slabs),
+    from the recorded sums of its powers (binomial expansion)."""
+    c = _centres(series, mean, cut, prefix)
+    total = np.zeros_like(series["n"])
+    for k in range(power + 1):
+        sk = series["n"] if k == 0 else series[f"{prefix}{k}"]
+        total = total + math.comb(power, k) * (-c) ** (power - k) * sk
+    return total
+
+
+def fluctuation_sums(series, mean, cut=0):
+    """dict of (samples, slabs) arrays from ``slab_sums`` series: ``xx``, ``yy``, ``xy``
+    (sums of v'_x^2, v'_y^2, v'_x v'_y), ``ww`` (sum of omega'^2), ``dof`` (translational
+    degrees of freedom left in each slab) and ``n`` (bodies)."""
+    check_mean(mean)
+    n = series["n"]
+    cx, cy = _centres(series, mean, cut, "wx"), _centres(series, mean, cut, "wy")
+    xy = series["wxy"] - cy * series["wx1"] - cx * series["wy1"] + cx * cy * n
+    dof = np.maximum(n - 1.0, 0.0) if mean == "snapshot" else n
+    return {"xx": central_sums(series, mean, cut, "wx", 2),
+            "yy": central_sums(series, mean, cut, "wy", 2), "xy": xy,
+            "ww": central_sums(series, mean, cut, "om", 2), "dof": dof, "n": n}
+
+
+def temperature_series(series, shape, mean, cut=0):
+    """(T_x, T_y, T_omega) per sample (1D arrays): m sum v'_x^2 / dof, m sum v'_y^2 /
+    dof, I sum omega'^2 / dof_omega (dof_omega = N - 1 about each snapshot's mean, else
+    N)."""
+    f = fluctuation_sums(series, mean, cut)
+    n = f["n"].sum(axis=1)
+    dof = np.maximum(f["dof"].sum(axis=1), 1.0)
+    dof_w = np.maximum(n - 1.0, 1.0) if mean == "snapshot" else np.maximum(n, 1.0)
+    return (shape.mass * f["xx"].sum(axis=1) / dof, shape.mass * f["yy"].sum(axis=1) / dof,
+            shape.moment_of_inertia * f["ww"].sum(axis=1) / dof_w)
+
+
+def kinetic_stress_series(series, shape, area, mean, cut=0):
+    """Kinetic pressure tensor (P_xx, P_xy, P_yy) per sample, per unit area, positive in
+    compression: (1/A) (N / dof) sum_i m v'_a v'_b (symmetric)."""
+    f = fluctuation_sums(series, mean, cut)
+    n = f["n"].sum(axis=1)
+    k = shape.mass * n / (np.maximum(f["dof"].sum(axis=1), 1.0) * area)
+    return (k * f["xx"].sum(axis=1), k * f["xy"].sum(axis=1), k * f["yy"].sum(axis=1))
+
+
+def temperatures(state, scene, bins=10, mean="snapshot"):
+    """(T_x, T_y, T_omega) of one snapshot alone (``mean`` "snapshot" or "imposed": a
+    single snapshot has no run mean; "run" is taken as "imposed")."""
+    mean = "imposed" if check_mean(mean) == "run" else mean
+    sums = {k: v[None, :] for k, v in slab_sums(state, scene.boundary, bins).items()}
+    tx, ty, tw = temperature_series(sums, scene.shape, mean)
+    return float(tx[0]), float(ty[0]), float(tw[0])
+
+
+def total_temperature(tx, ty, tw, oriented=True):
+    """The paper's T = (T_x + T_y + T_omega) / 3; (T_x + T_y) / 2 for bodies that are not
+    oriented (``Shape.oriented`` False: a smooth disk has no rotational degree of
+    freedom that collisions reach)."""
+    if oriented:
         return (tx + ty + tw) / 3.0
     return (tx + ty) / 2.0
-
-
-def kinetic_stress(state, scene, bins=10, local_mean=True):
-    """Kinetic pressure tensor (P_xx, P_xy, P_yy) of one snapshot, per unit area,
-    positive in compression: (1/A) (N / dof) sum_i m v'_a v'_b (symmetric)."""
-    v, removed = peculiar_velocities(state, scene.boundary, bins, local_mean)
-    n = len(v)
-    area = float(state.box[0] * state.box[1])
-    f = scene.shape.mass * n / max(n - removed, 1) / area
-    return (f * float(np.sum(v[:, 0] * v[:, 0])), f * float(np.sum(v[:, 0] * v[:, 1])),
-            f * float(np.sum(v[:, 1] * v[:, 1])))
 
 
 def area_fraction(scene, state):

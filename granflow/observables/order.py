@@ -44,6 +44,10 @@ class OrientationalOrder(Observable):
     def edges(self):
         return np.linspace(-0.5 * math.pi, 0.5 * math.pi, self.bins + 1)
 
+    def applies_to(self, scene):
+        """Only bodies with an orientation (``Shape.oriented``)."""
+        return scene.shape.oriented
+
     def sample(self, state):
         super().sample(state)
         th = np.asarray(state.angles, dtype=float)

@@ -8,11 +8,12 @@ slab area A_b = lx ly / slabs):
     v_x_b = <sum_b v_x> / <n_b>       (lab frame: the shear profile itself)
     omega_b = <sum_b omega> / <n_b>
     T_x,b = <sum_b m v'_x^2> / <dof_b>,  T_y,b likewise,  T_omega,b = <sum_b I omega'^2> / <n_b>
-    T_b = (T_x,b + T_y,b + T_omega,b) / 3   ((T_x,b + T_y,b) / 2 for shapes that do not rotate)
+    T_b = (T_x,b + T_y,b + T_omega,b) / 3   ((T_x,b + T_y,b) / 2 for bodies that are
+                                              not oriented, which have no omega profiles)
 
-with v' and omega' as in ``kinematics`` (the shear profile and the slab means of the
-snapshot removed, omega' about the snapshot's mean) and dof_b = n_b - 1 when slab means
-are removed (ratios of time averages, so empty slabs do no harm).
+with v' and omega' as in ``kinematics`` (by default about the run's mean profile and
+mean angular velocity; dof_b = n_b, or n_b - 1 about each snapshot's slab means), as
+ratios of time averages, so empty slabs do no harm.
 
 Stress per slab, positive in compression: kinetic part <sum_b m v'_a v'_b> <n_b> /
 (<dof_b> A_b); collisional part: each collision's r_a J_b / (A_b t) is split half and
@@ -29,19 +30,17 @@ import attrs
 import numpy as np
 
 from .. import statistics
-from .base import ANGULAR_VELOCITY, LENGTH, STRESS, TEMPERATURE, VELOCITY, Observable
+from .base import ANGULAR_VELOCITY, LENGTH, STRESS, TEMPERATURE, VELOCITY
 from .collisional import heights_at_collisions
-from .kinematics import angular_fluctuations, peculiar_velocities, slab_index
+from .fluctuating import SlabObservable
+from .kinematics import fluctuation_sums, slab_index
 
 STRESS_COMPONENTS = ("xx", "xy", "yx", "yy")
 
 
 @attrs.define(eq=False, slots=False)
-class Profiles(Observable):
-    """Profiles across y in ``slabs`` slabs; ``local_mean`` as in ``GranularTemperature``."""
-
-    slabs: int = attrs.field(default=10, converter=int)
-    local_mean: bool = True
+class Profiles(SlabObservable):
+    """Profiles across y in ``slabs`` slabs; ``mean`` as in ``SlabObservable``."""
 
     name = "profiles"
     needs = "both"
@@ -62,22 +61,9 @@ class Profiles(Observable):
 
     def sample(self, state):
         super().sample(state)
-        nb = self.slabs
-        shape = self.scene.shape
-        b = slab_index(state.positions[:, 1], state.box[1], nb)
-        v, _ = peculiar_velocities(state, self.scene.boundary, nb, self.local_mean)
-        w = angular_fluctuations(state)
-        count = np.bincount(b, minlength=nb).astype(float)
-
-        def per(weights):
-            return np.bincount(b, weights=weights, minlength=nb)
-
-        dof = np.maximum(count - 1.0, 0.0) if self.local_mean else count
-        m = shape.mass
-        self._record(n=count, dof=dof, vx=per(state.velocities[:, 0]),
-                     w=per(state.angular_velocities), kxx=per(m * v[:, 0] ** 2),
-                     kxy=per(m * v[:, 0] * v[:, 1]), kyy=per(m * v[:, 1] ** 2),
-                     kww=per(shape.moment_of_inertia * w ** 2))
+        b = slab_index(state.positions[:, 1], state.box[1], self.slabs)
+        self._record(vx=np.bincount(b, weights=state.velocities[:, 0],
+                                    minlength=self.slabs))
 
     def collisions(self, log, duration):
         super().collisions(log, duration)
@@ -94,23 +80,27 @@ class Profiles(Observable):
                         for k, x in comps.items()})
 
     def resolve_cut(self, cut="auto", keys=None):
-        """``cut``, or the largest MSER cut of the slab-summed kinetic energies and
+        """``cut``, or the largest MSER cut of the snapshot temperatures and the
         collisional pressure."""
         s = self.series()
         if not s:
             return statistics.resolve_cut(cut)
-        totals = [s[k].sum(axis=1) for k in ("kxx", "kyy", "kww")]
-        totals.append((s["cxx"] + s["cyy"]).sum(axis=1))
-        return statistics.resolve_cut(cut, *totals)
+        pressure = (s["cxx"] + s["cyy"]).sum(axis=1)
+        return max(super().resolve_cut(cut, keys=[]), statistics.resolve_cut(cut, pressure))
 
     def result(self, cut="auto"):
         self._check_samples()
         c = self.resolve_cut(cut)
-        s = self.series()
+        shape = self.scene.shape
+        m, inertia = shape.mass, shape.moment_of_inertia
+        f = fluctuation_sums(self.slab_series(), self.mean, c)
+        s = {**self.series(), "n": f["n"], "dof": f["dof"], "w": self.slab_series()["om1"],
+             "kxx": m * f["xx"], "kxy": m * f["xy"], "kyy": m * f["yy"],
+             "kww": inertia * f["ww"]}
         nb = self.slabs
-        a_body = self.scene.shape.area
+        a_body = shape.area
         a_slab = self.slab_area
-        rot = type(self.scene.shape).rotating
+        rot = shape.oriented
 
         def profile(f, keys):
             ests = [statistics.function_of_means(f, [s[k][:, b] for k in keys], c)
@@ -118,16 +108,16 @@ class Profiles(Observable):
             return statistics.Estimate(
                 np.array([e.value for e in ests]), np.array([e.error for e in ests]),
                 ests[0].n_samples if ests else 0, c, np.nan,
-                all(e.converged for e in ests))
+                all(e.converged for e in ests), any(e.trending for e in ests))
 
         out = {"y": statistics.Estimate(self.centres, np.zeros(nb), self.n_samples, c)}
         out["area_fraction"] = profile(lambda n: n * a_body / a_slab, ["n"])
         out["v_x"] = profile(lambda v, n: v / n, ["vx", "n"])
-        out["omega"] = profile(lambda w, n: w / n, ["w", "n"])
         out["T_x"] = profile(lambda k, d: k / d, ["kxx", "dof"])
         out["T_y"] = profile(lambda k, d: k / d, ["kyy", "dof"])
-        out["T_w"] = profile(lambda k, n: k / n, ["kww", "n"])
         if rot:
+            out["omega"] = profile(lambda w, n: w / n, ["w", "n"])
+            out["T_w"] = profile(lambda k, n: k / n, ["kww", "n"])
             out["T"] = profile(lambda x, y, w, d, n: (x / d + y / d + w / n) / 3.0,
                                ["kxx", "kyy", "kww", "dof", "n"])
         else:

@@ -29,30 +29,21 @@ import math
 import attrs
 
 from ..statistics import function_of_means as fm
-from .base import Observable
 from .collisional import collision_frequency, collisional_stress
-from .kinematics import kinetic_stress, restitution, temperatures, total_temperature
+from .fluctuating import SlabObservable
+from .kinematics import (kinetic_stress_series, restitution, temperature_series,
+                         total_temperature)
 
 KEYS = ("T_phi2_1me2", "nu_over_phi_sqrtT", "p_over_T", "p_over_nu_sqrtT",
         "s_xy_over_p_sqrt_1me2", "D_prime", "D_double_prime")
 
 
 @attrs.define(eq=False, slots=False)
-class PaperRatios(Observable):
-    """``slabs``/``local_mean``: the peculiar velocity (see ``GranularTemperature``)."""
-
-    slabs: int = attrs.field(default=10, converter=int)
-    local_mean: bool = True
+class PaperRatios(SlabObservable):
+    """``slabs``/``mean``: the peculiar velocity (``SlabObservable``)."""
 
     name = "ratios"
     needs = "both"
-
-    def sample(self, state):
-        super().sample(state)
-        tx, ty, tw = temperatures(state, self.scene, self.slabs, self.local_mean)
-        kxx, kxy, kyy = kinetic_stress(state, self.scene, self.slabs, self.local_mean)
-        self._record(T=total_temperature(tx, ty, tw, type(self.scene.shape).rotating),
-                     kin_xx=kxx, kin_xy=kxy, kin_yy=kyy)
 
     def collisions(self, log, duration):
         super().collisions(log, duration)
@@ -64,13 +55,16 @@ class PaperRatios(Observable):
         self._check_samples()
         c = self.resolve_cut(cut)
         s = self.series()
+        slab, shape = self.slab_series(), self.scene.shape
+        kxx, kxy, kyy = kinetic_stress_series(slab, shape, self.area, self.mean, c)
+        T = total_temperature(*temperature_series(slab, shape, self.mean, c), shape.oriented)
         phi = self.n * self.scene.shape.area / self.area
         e = restitution(self.scene)
         q = 1.0 - e * e if (math.isfinite(e) and e < 1.0) else math.nan
         g = self.scene.boundary.shear_rate
-        p = 0.5 * (s["kin_xx"] + s["col_xx"] + s["kin_yy"] + s["col_yy"])
-        sxy = -(s["kin_xy"] + 0.5 * (s["col_xy"] + s["col_yx"]))
-        T, nu = s["T"], s["nu"]
+        p = 0.5 * (kxx + s["col_xx"] + kyy + s["col_yy"])
+        sxy = -(kxy + 0.5 * (s["col_xy"] + s["col_yx"]))
+        nu = s["nu"]
         return {
             "T_phi2_1me2": fm(lambda t: t * phi ** 2 * q, [T], c),
             "nu_over_phi_sqrtT": fm(lambda n, t: n / (phi * math.sqrt(t)), [nu, T], c),

@@ -3,7 +3,8 @@
 Sign: P is the pressure tensor, positive in compression (docs/conventions.md). Per
 sample (interval of length t ending with the snapshot):
 
-    P^k_ab = (1/A) (N / dof) sum_i m v'_a v'_b          (snapshot, ``kinematics``)
+    P^k_ab = (1/A) (N / dof) sum_i m v'_a v'_b          (snapshot, ``kinematics``;
+                                                         v' about the run's mean profile)
     P^c_ab = (1/(A t)) sum_collisions r_a J_b           (interval log, eq. 3.6)
 
 r = centre-of-mass separation r_i - r_j, J = impulse on i (``collisional``). Results:
@@ -23,9 +24,10 @@ Errors of the ratios: delta method over the per-sample series.
 import attrs
 
 from ..statistics import function_of_means, mean_with_error
-from .base import STRESS, Observable
+from .base import STRESS
 from .collisional import collisional_stress
-from .kinematics import kinetic_stress
+from .fluctuating import SlabObservable
+from .kinematics import kinetic_stress_series
 
 COMPONENTS = ("xx", "xy", "yx", "yy")
 
@@ -36,24 +38,17 @@ def total_components(s):
 
 
 @attrs.define(eq=False, slots=False)
-class Stress(Observable):
-    """``slabs``/``local_mean``: the peculiar velocity of the kinetic part (see
-    ``GranularTemperature``)."""
-
-    slabs: int = attrs.field(default=10, converter=int)
-    local_mean: bool = True
+class Stress(SlabObservable):
+    """``slabs``/``mean``: the peculiar velocity of the kinetic part (``SlabObservable``)."""
 
     name = "stress"
     needs = "both"
 
     def unit(self, key):
+        if key.startswith("slab_"):
+            return super().unit(key)
         return "1" if key in ("shear_stress_over_p", "normal_stress_difference",
                               "antisymmetry") else STRESS
-
-    def sample(self, state):
-        super().sample(state)
-        xx, xy, yy = kinetic_stress(state, self.scene, self.slabs, self.local_mean)
-        self._record(kin_xx=xx, kin_xy=xy, kin_yy=yy)
 
     def collisions(self, log, duration):
         super().collisions(log, duration)
@@ -63,13 +58,13 @@ class Stress(Observable):
     def result(self, cut="auto"):
         self._check_samples()
         c = self.resolve_cut(cut)
-        m = self._means(c)
+        m = self._means(c, keys=[f"col_{k}" for k in COMPONENTS])
+        s = {**self.series(), **self.derived_series(c)}
         out = {}
         for k in ("xx", "xy", "yy"):
-            out[f"P_kin_{k}"] = m[f"kin_{k}"]
+            out[f"P_kin_{k}"] = mean_with_error(s[f"kin_{k}"], c)
         for k in COMPONENTS:
             out[f"P_col_{k}"] = m[f"col_{k}"]
-        s = self.series()
         tot = total_components(s)
         for k in COMPONENTS:
             out[f"P_{k}"] = mean_with_error(tot[k], c)
@@ -85,3 +80,10 @@ class Stress(Observable):
         out["antisymmetry"] = function_of_means(
             lambda b, cc: 2.0 * (b - cc) / (b + cc), [xy, yx], c)
         return out
+
+    def derived_series(self, cut="auto"):
+        """kin_xx, kin_xy, kin_yy: the kinetic pressure tensor per sample."""
+        cut = self.resolve_cut(cut)
+        xx, xy, yy = kinetic_stress_series(self.slab_series(), self.scene.shape, self.area,
+                                           self.mean, cut)
+        return {"kin_xx": xx, "kin_xy": xy, "kin_yy": yy}

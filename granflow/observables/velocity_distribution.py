@@ -1,75 +1,128 @@
 """``VelocityDistribution``: f(v'_x / sqrt(T_x)), f(v'_y / sqrt(T_y)), f(omega' / sqrt(T_omega)).
 
-Per snapshot, with the peculiar velocities of ``kinematics`` (shear profile and slab
-means removed; omega' = omega - <omega>), the central moments over the bodies
+With the peculiar velocities of ``kinematics`` (by default about the run's mean profile
+and mean angular velocity), the central moments
 
-    m_k = (1/N) sum_i v'^k,   k = 2, 3, 4,
+    m_k = <sum_i v'^k> / <N>,   k = 2, 3, 4,
 
-are recorded for each of the three components (keys ``m2_x``, ``m3_x``, ... with
-``_x``, ``_y``, ``_w``), and a histogram of v' / sqrt(m_2) of that snapshot (unit
-variance by construction; m_2 here is the plain mean square, which is m <v'^2> / m up to
-the (N - B) / N of removing the slab means; the shape of the distribution is what is
-compared with the standard normal). Results (delta method over the snapshot series):
+of each component (``x``, ``y``, and ``w`` for oriented bodies) give (delta method
+over the per-snapshot sums)
 
-    skewness = <m_3> / <m_2>^(3/2),   excess kurtosis = <m_4> / <m_2>^2 - 3,
+    skewness = m_3 / m_2^(3/2),   excess kurtosis = m_4 / m_2^2 - 3,
 
-both 0 for a Gaussian. For Gaussian fluctuations the deviations from a slab mean are
-themselves Gaussian, so removing the means does not bias these ratios; for others the
-excess kurtosis is pulled towards 0 by the factor (1 - 2 / n_b) (n_b bodies per slab,
-about 22 for the paper's scene: a 9 % shrinkage of a non-zero kurtosis, none of a zero
-one). ``local_mean=False`` avoids it where the mean flow is known to be the imposed one.
+both 0 for a Gaussian. The moments about the run's means come from the recorded sums of
+w^k and omega^k (``SlabObservable``, powers 1 to 4) by the binomial expansion.
+
+The histograms f are taken snapshot by snapshot, of v' / sqrt(m_2) of that snapshot
+(unit variance by construction; the shape of the distribution is what is compared with
+the standard normal). With ``mean="run"`` the mean removed is the run's mean profile
+*up to that snapshot* (the final one is not known yet): after k snapshots it is off by
+about sqrt(T / (k n_b)), n_b the bodies per slab, 1 / sqrt(k n_b) of the width of f.
+With ``mean="snapshot"`` removing each snapshot's slab means pulls a non-zero excess
+kurtosis towards 0 by the factor (1 - 2 / n_b).
 """
 
 import attrs
 import numpy as np
 
-from .base import Observable
+from ..statistics import function_of_means
+from .fluctuating import PREFIX, SlabObservable
 from .histogram import Histogram, density
-from .kinematics import angular_fluctuations, peculiar_velocities
+from .kinematics import central_sums, relative_velocities, slab_index
 
 COMPONENTS = ("x", "y", "w")
+PREFIXES = {"x": "wx", "y": "wy", "w": "om"}
 
 
 @attrs.define(eq=False, slots=False)
-class VelocityDistribution(Observable):
+class VelocityDistribution(SlabObservable):
     """``bins`` histogram bins over [-``extent``, ``extent``] (in units of the rms);
-    ``slabs``/``local_mean`` as in ``GranularTemperature``."""
+    ``slabs``/``mean`` as in ``SlabObservable``."""
 
     bins: int = attrs.field(default=40, converter=int)
     extent: float = attrs.field(default=5.0, converter=float)
-    slabs: int = attrs.field(default=10, converter=int)
-    local_mean: bool = True
 
     name = "velocity_distribution"
     needs = "snapshots"
+    powers = 4
 
     @property
     def edges(self):
         return np.linspace(-self.extent, self.extent, self.bins + 1)
 
+    @property
+    def components(self):
+        return COMPONENTS if self.scene.shape.oriented else COMPONENTS[:2]
+
+    def start(self, scene, state):
+        super().start(scene, state)
+        self._running = None
+
     def sample(self, state):
         super().sample(state)
-        v, _ = peculiar_velocities(state, self.scene.boundary, self.slabs, self.local_mean)
-        comps = {"x": v[:, 0], "y": v[:, 1], "w": angular_fluctuations(state)}
-        for c, x in comps.items():
-            m2 = float(np.mean(x ** 2))
-            self._record(**{f"m2_{c}": m2, f"m3_{c}": float(np.mean(x ** 3)),
-                            f"m4_{c}": float(np.mean(x ** 4))})
+        running = self._running_sums()
+        b = slab_index(state.positions[:, 1], state.box[1], self.slabs)
+        w = relative_velocities(state, self.scene.boundary)
+        values = {"x": w[:, 0], "y": w[:, 1],
+                  "w": np.asarray(state.angular_velocities, dtype=float)}
+        for c in self.components:
+            x = values[c]
+            if self.mean == "snapshot":
+                if c == "w":
+                    x = x - x.mean()
+                else:
+                    n = np.bincount(b, minlength=self.slabs)
+                    s = np.bincount(b, weights=x, minlength=self.slabs)
+                    x = x - (s / np.maximum(n, 1))[b]
+            elif c == "w" or self.mean == "run":
+                n, s = running["n"], running[f"{PREFIXES[c]}1"]
+                if c == "w":
+                    x = x - s.sum() / max(n.sum(), 1.0)
+                else:
+                    x = x - np.where(n > 0, s / np.maximum(n, 1.0), 0.0)[b]
+            m2 = float(np.mean(x * x))
             scaled = x / np.sqrt(m2) if m2 > 0 else np.full_like(x, np.nan)
             self._record_histogram(f"f_{c}", density(scaled[np.isfinite(scaled)],
                                                      self.edges))
 
+    def _running_sums(self):
+        """Sums of n, w_x, w_y, omega per slab over the snapshots so far (kept as they
+        come; rebuilt in the same order after ``restore``, so a continued run is bit
+        for bit the same)."""
+        keys = ("n", "wx1", "wy1", "om1")
+        rows = {k: self._series[PREFIX + k] for k in keys}
+        if self._running is None:
+            self._running = {k: np.zeros(self.slabs) for k in keys}
+            done = rows["n"]
+        else:
+            done = rows["n"][-1:]
+        start = len(rows["n"]) - len(done)
+        for i in range(start, len(rows["n"])):
+            for k in keys:
+                self._running[k] = self._running[k] + rows[k][i]
+        return self._running
+
+    def restore(self, scene, data):
+        super().restore(scene, data)
+        self._running = None
+        return self
+
     def result(self, cut="auto"):
         self._check_samples()
         c = self.resolve_cut(cut)
+        slab = self.slab_series()
+        n = slab["n"].sum(axis=1)
         out = {}
-        for k in COMPONENTS:
-            m = (f"m2_{k}", f"m3_{k}", f"m4_{k}")
-            out[f"skewness_{k}"] = self._derived(lambda a, b, _: b / a ** 1.5, m, c)
-            out[f"kurtosis_{k}"] = self._derived(lambda a, _, d: d / a ** 2 - 3.0, m, c)
+        for k in self.components:
+            m = [central_sums(slab, self.mean, c, PREFIXES[k], p).sum(axis=1)
+                 for p in (2, 3, 4)]
+            out[f"skewness_{k}"] = function_of_means(
+                lambda a, b, _, cnt: (b / cnt) / (a / cnt) ** 1.5, [*m, n], c)
+            out[f"kurtosis_{k}"] = function_of_means(
+                lambda a, _, d, cnt: (d / cnt) / (a / cnt) ** 2 - 3.0, [*m, n], c)
         return out
 
     def histograms(self, cut="auto"):
         c = self.resolve_cut(cut)
         return {f"f_{k}": Histogram.from_samples(self.edges, self._histograms[f"f_{k}"], c)
-                for k in COMPONENTS}
+                for k in self.components}

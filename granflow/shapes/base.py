@@ -81,6 +81,14 @@ class Shape(abc.ABC):
     rotating = True
 
     @property
+    def oriented(self) -> bool:
+        """True if the body's orientation matters: it is not rotationally symmetric, so
+        its angle is observable (order parameter) and collisions can exert torque on it
+        (rotational temperature, spin). Shapes that do not rotate are not oriented;
+        others are unless a subclass says otherwise (a centred disk)."""
+        return type(self).rotating
+
+    @property
     @abc.abstractmethod
     def area(self) -> float:
         """Exact area of the body (length^2)."""

@@ -474,6 +474,13 @@ class FusedDisks(Shape):
         return cls(offsets=[[-half, 0.0], [half, 0.0]], diameters=diameter, mass=mass)
 
     @property
+    def oriented(self):
+        """False for a single disk at the centre of mass (``dumbbell(0)``): its angle is
+        not observable and smooth impulses, all through its centre, never change its
+        spin."""
+        return bool(np.any(np.hypot(self.offsets[:, 0], self.offsets[:, 1]) > 0.0))
+
+    @property
     def aspect(self):
         """L/D for a two-disk body of equal diameters, else nan."""
         if len(self.offsets) == 2 and self.diameters[0] == self.diameters[1]:
