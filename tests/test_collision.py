@@ -102,12 +102,26 @@ def test_gap_matches_independent_disk_union_distance(sa, sb, a, b):
 def test_contract_checks_pass_for_builtins():
     three = gf.FusedDisks([[0.0, 0.0], [0.8, 0.3], [-0.5, 0.6]], [1.0, 0.6, 0.9],
                           moment_of_inertia=0.4)
+    tc = gf.TCModel(gf.NormalRestitution(0.5), contact_time=1e-4)
     for shape in (gf.Disk(), gf.FusedDisks.dumbbell(0.0), gf.FusedDisks.dumbbell(1.0), three):
         check_shape_contact(shape, examples=40)
-        for e in (1.0, 0.3):
-            check_rule_conservation(gf.NormalRestitution(e), shape, examples=60)
+        for rule in (gf.NormalRestitution(1.0), gf.NormalRestitution(0.3), tc):
+            check_rule_conservation(rule, shape, examples=60)
     check_rule_conservation(gf.NormalRestitution(0.7), gf.Disk(2.0),
                             gf.FusedDisks.dumbbell(1.0), examples=60)
+
+
+def test_builtin_rules_declare_their_law():
+    rule = gf.NormalRestitution(0.7)
+    assert rule.smooth and rule.normal_restitution(-1.0, math.inf, math.inf) == 0.7
+    tc = gf.TCModel(rule, contact_time=1e-3)
+    assert tc.smooth
+    assert tc.normal_restitution(-1.0, 1e-4, math.inf) == 1.0
+    assert tc.normal_restitution(-1.0, math.inf, 1e-4) == 1.0
+    assert tc.normal_restitution(-1.0, 1e-3, 2e-3) == 0.7
+    # a rule that declares nothing gets the conservation checks only
+    assert _ArmlessRule().normal_restitution(-1.0, 0.0, 0.0) is None
+    assert not _ArmlessRule.smooth
 
 
 # A deliberately wrong rule: the lever arms are left out of K, so J is too large for
@@ -159,3 +173,90 @@ def test_dumbbell_with_disks_a_rounding_apart_has_the_area_of_one(aspect):
     shape = gf.FusedDisks.dumbbell(aspect, diameter=d)
     assert shape.area == pytest.approx(math.pi * d * d / 4.0 + d * d * aspect, rel=1e-11)
     assert shape.moment_of_inertia == pytest.approx(d * d / 8.0, rel=1e-8)
+
+
+# Rules whose kernels break the law they declare: the contract kit must catch each,
+# and it must say nothing of the law of a rule that declares none.
+
+
+@nb.njit
+def _low_e_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy,
+                   since_a, since_b):
+    """(1 + 0.99 e) instead of (1 + e): a 1 % too small restitution."""
+    gn = gx * nx + gy * ny
+    arm_a = cax * ny - cay * nx
+    arm_b = cbx * ny - cby * nx
+    k = inv_ma + inv_mb + arm_a * arm_a * inv_ia + arm_b * arm_b * inv_ib
+    j = -(1.0 + 0.99 * rp[0]) * gn / k
+    return j * nx, j * ny
+
+
+@nb.njit
+def _tilted_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby, gx, gy,
+                    since_a, since_b):
+    """The right normal component plus a small tangential one (friction-like)."""
+    gn = gx * nx + gy * ny
+    arm_a = cax * ny - cay * nx
+    arm_b = cbx * ny - cby * nx
+    k = inv_ma + inv_mb + arm_a * arm_a * inv_ia + arm_b * arm_b * inv_ib
+    j = -(1.0 + rp[0]) * gn / k
+    return j * nx - 1e-3 * j * ny, j * ny + 1e-3 * j * nx
+
+
+@nb.njit
+def _history_blind_impulse(rp, inv_ma, inv_mb, inv_ia, inv_ib, nx, ny, cax, cay, cbx, cby,
+                           gx, gy, since_a, since_b):
+    """A TC model that forgets its contact time: always e = rp[0]."""
+    gn = gx * nx + gy * ny
+    arm_a = cax * ny - cay * nx
+    arm_b = cbx * ny - cby * nx
+    k = inv_ma + inv_mb + arm_a * arm_a * inv_ia + arm_b * arm_b * inv_ib
+    j = -(1.0 + rp[0]) * gn / k
+    return j * nx, j * ny
+
+
+class _KernelRule(gf.CollisionRule):
+    """A rule with a given kernel, declaring normal restitution ``e`` (or, with
+    ``contact_time``, the TC model's law) unless ``declares`` is False."""
+
+    dissipative = True
+
+    def __init__(self, kernel, e, declares=True, smooth=True, contact_time=None):
+        self.kernel, self.e, self.declares = kernel, e, declares
+        self.smooth, self.contact_time = smooth, contact_time
+
+    def params(self):
+        return np.array([self.e, self.contact_time or 0.0])
+
+    def kernels(self):
+        return gf.rules.RuleKernels(self.kernel)
+
+    def to_dict(self):
+        return {"type": "KernelRule"}
+
+    def normal_restitution(self, gn, since_a, since_b):
+        if not self.declares:
+            return None
+        if self.contact_time is not None and min(since_a, since_b) < self.contact_time:
+            return 1.0
+        return self.e
+
+
+@pytest.mark.parametrize("shape", [gf.Disk(), gf.FusedDisks.dumbbell(1.0)],
+                         ids=["disk", "dumbbell"])
+def test_contract_checks_the_declared_law_against_the_kernel(shape):
+    # the 1 % restitution error conserves momentum and creates no energy: only the law
+    # catches it (and without a declared law the kit has nothing to compare)
+    with pytest.raises(AssertionError, match=r"restitution 0\.59.*declares e = 0\.6"):
+        check_rule_conservation(_KernelRule(_low_e_impulse, 0.6), shape, examples=20)
+    check_rule_conservation(_KernelRule(_low_e_impulse, 0.6, declares=False), shape,
+                            examples=20)
+    # a tangential impulse: on disks (which do not spin) it breaks angular momentum
+    # already; on dumbbells it conserves everything, and the smoothness check says so
+    with pytest.raises(AssertionError,
+                       match="off the normal" if type(shape).rotating else "angular momentum"):
+        check_rule_conservation(_KernelRule(_tilted_impulse, 0.6), shape, examples=20)
+    # the kit draws times since the previous collisions on both sides of 1e-4
+    with pytest.raises(AssertionError, match="declares e = 1.0"):
+        check_rule_conservation(_KernelRule(_history_blind_impulse, 0.6, contact_time=1e-4),
+                                shape, examples=40)

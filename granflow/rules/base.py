@@ -19,6 +19,14 @@ energy change is dE = P . g + 1/2 (|P|^2 / m_a + |P|^2 / m_b + (ca x P)^2 / I_a 
 
 ``rule.dissipative`` says whether the rule can lose energy (the engine compiles energy
 bookkeeping only then).
+
+Declared law (optional, checked by ``granflow.testing.check_collision`` against the
+compiled kernel): ``rule.normal_restitution(gn, since_a, since_b)`` returns the
+coefficient e the rule promises for a contact whose normal contact velocity before
+the collision is gn = n . g < 0 (with the same ``since_a``, ``since_b`` as the
+kernel), so that n . g' = -e n . g afterwards; ``None`` (the default) declares no law.
+``rule.smooth`` (default False) promises a purely normal impulse, P parallel to n.
+A rule that declares neither gets the conservation checks only.
 """
 
 import abc
@@ -52,3 +60,14 @@ class CollisionRule(abc.ABC):
     @abc.abstractmethod
     def to_dict(self) -> dict:
         """A JSON-able description (``granflow.rules.from_dict`` rebuilds it)."""
+
+    #: True if the impulse is always along the normal (smooth bodies: no friction).
+    smooth: bool = False
+
+    def normal_restitution(self, gn: float, since_a: float, since_b: float):
+        """The restitution e this rule promises for a contact approaching at normal
+        contact velocity ``gn`` = n . g < 0, ``since_a`` / ``since_b`` the time since
+        each body's previous collision (inf if none): n . g' = -e gn. ``None`` (this
+        default) if the rule declares no such law; it then gets only the
+        conservation checks of ``granflow.testing``."""
+        return None

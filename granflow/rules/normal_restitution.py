@@ -57,6 +57,12 @@ class NormalRestitution(CollisionRule):
 
     e: float = attrs.field(converter=_restitution)
 
+    smooth = True  # the impulse is along n
+
+    def normal_restitution(self, gn, since_a, since_b):
+        """The declared law: n . g' = -e n . g for every contact."""
+        return self.e
+
     @property
     def dissipative(self):
         return self.e < 1.0

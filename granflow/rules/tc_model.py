@@ -43,6 +43,15 @@ class TCModel(CollisionRule):
     contact_time: float = attrs.field(converter=lambda t: positive(
         "contact_time", t, "Typical values are 1e-6 to 1e-3 of the mean free time."))
 
+    smooth = True  # the impulse is along n
+
+    def normal_restitution(self, gn, since_a, since_b):
+        """The declared law: e = 1 if either body collided less than ``contact_time``
+        ago, else the wrapped rule's e."""
+        if min(since_a, since_b) < self.contact_time:
+            return 1.0
+        return self.rule.normal_restitution(gn, since_a, since_b)
+
     @property
     def dissipative(self):
         return self.rule.dissipative

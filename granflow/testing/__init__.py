@@ -1,14 +1,19 @@
 """Public testing helpers for granflow and its plugins.
 
 ``find_overlaps``; the contract checks ``check_rule_conservation``,
-``check_shape_contact``, ``check_collision`` and ``brute_force_time_to_contact``
+``check_shape_contact``, ``check_collision`` (conservation and the rule's declared
+law) and ``brute_force_time_to_contact``, and the restitution law on a run's
+collision log, ``check_logged_restitution`` with ``since_previous``
 (``granflow.testing.contract``); hypothesis strategies in
 ``granflow.testing.strategies`` (import it explicitly: it needs hypothesis).
 """
 
 from .contract import (brute_force_time_to_contact, check_collision,
-                       check_rule_conservation, check_shape_contact, touching_pair)
+                       check_logged_restitution, check_rule_conservation,
+                       check_shape_contact, restitution_energy_lost, since_previous,
+                       touching_pair)
 from .overlaps import find_overlaps
 
 __all__ = ["find_overlaps", "brute_force_time_to_contact", "check_collision",
-           "check_rule_conservation", "check_shape_contact", "touching_pair"]
+           "check_logged_restitution", "check_rule_conservation", "check_shape_contact",
+           "restitution_energy_lost", "since_previous", "touching_pair"]

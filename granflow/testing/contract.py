@@ -6,12 +6,19 @@ One line each, raising ``AssertionError`` with a description of the first violat
     check_rule_conservation(MyRule(...), gf.FusedDisks.dumbbell(0.5))
     check_shape_contact(MyShape(...))
 
+``check_collision`` also checks the law a rule declares (``CollisionRule.smooth``:
+the impulse is along n; ``CollisionRule.normal_restitution``: n . g' = -e n . g with
+the e the rule promises) against its compiled kernel; a rule that declares no law
+gets the conservation checks only.
+
 The building blocks are public too: ``touching_pair`` (two bodies in contact, built
 exactly for disk unions and by bisection on the shape's ``gap`` for any other shape),
 ``apply_impulse`` (one collision applied exactly as the engine does),
-``collision_invariants`` (momentum, angular momentum, energy before and after) and
+``collision_invariants`` (momentum, angular momentum, energy before and after),
 ``brute_force_time_to_contact`` (dense sampling of the gap plus bisection, the
-independent reference for a shape's ``time_to_contact`` kernel).
+independent reference for a shape's ``time_to_contact`` kernel) and, for whole runs,
+``check_logged_restitution`` (the restitution law on a ``CollisionLog``: the energy
+each collision lost against the impulse it exchanged) with ``since_previous``.
 
 Tolerances are multiples of the double precision unit roundoff EPS = 2^-52 times the
 magnitude of the quantities involved; a correct kernel stays far below them and any
@@ -146,19 +153,23 @@ def contact_velocity(body_a, body_b, ca, cb):
             - body_b.velocity - wb * np.array([-cb[1], cb[0]]))
 
 
-def apply_impulse(rule, shape_a, body_a, shape_b, body_b):
+def apply_impulse(rule, shape_a, body_a, shape_b, body_b, since_a=math.inf,
+                  since_b=math.inf):
     """The collision of two touching bodies, done as the engine does it.
 
-    Returns (body_a', body_b', info) with info = dict(n, ca, cb, g, impulse, K) where
-    K = 1/m_a + 1/m_b + (ca x n)^2/I_a + (cb x n)^2/I_b. Bodies whose shape does not
-    rotate (disks) keep their angular velocity, as in the engine.
+    ``since_a``, ``since_b``: time since each body's previous collision (inf: none),
+    handed to the kernel as the engine does. Returns (body_a', body_b', info) with
+    info = dict(n, ca, cb, g, impulse, K) where K = 1/m_a + 1/m_b + (ca x n)^2/I_a +
+    (cb x n)^2/I_b. Bodies whose shape does not rotate (disks) keep their angular
+    velocity, as in the engine.
     """
     n, ca, cb = contact_geometry(shape_a, body_a, shape_b, body_b)
     g = contact_velocity(body_a, body_b, ca, cb)
     ima, imb = 1.0 / shape_a.mass, 1.0 / shape_b.mass
     iia, iib = 1.0 / shape_a.moment_of_inertia, 1.0 / shape_b.moment_of_inertia
     px, py = rule.kernels().impulse(rule.params(), ima, imb, iia, iib, n[0], n[1], ca[0],
-                                    ca[1], cb[0], cb[1], g[0], g[1], np.inf, np.inf)
+                                    ca[1], cb[0], cb[1], g[0], g[1], float(since_a),
+                                    float(since_b))
     P = np.array([px, py])
     wa = body_a.angular_velocity
     wb = body_b.angular_velocity
@@ -196,16 +207,21 @@ def collision_invariants(shape_a, body_a, shape_b, body_b, origin=(0.0, 0.0)):
     return p, sum(terms), e, p_mag, l_mag
 
 
-def check_collision(rule, shape_a, body_a, shape_b, body_b, origin=(0.0, 0.0)):
-    """Assert the conservation laws every collision rule must obey on this contact.
+def check_collision(rule, shape_a, body_a, shape_b, body_b, origin=(0.0, 0.0),
+                    since_a=math.inf, since_b=math.inf):
+    """Assert the conservation laws every collision rule must obey on this contact,
+    and the law the rule declares.
 
-    Linear momentum and angular momentum about ``origin`` unchanged (to rounding), no
-    energy created, the bodies no longer approach at the contact (n . g' >= 0), and the
-    energy change equals the formula the engine records,
+    Conservation: linear momentum and angular momentum about ``origin`` unchanged (to
+    rounding), no energy created, the bodies no longer approach at the contact
+    (n . g' >= 0), and the energy change equals the formula the engine records,
     dE = P . g + 1/2 (|P|^2/m_a + |P|^2/m_b + (ca x P)^2/I_a + (cb x P)^2/I_b).
-    Returns (body_a', body_b', info) as ``apply_impulse``, with info["dE"] added.
+    Declared law: if ``rule.smooth``, P is along n; if ``rule.normal_restitution(n . g,
+    since_a, since_b)`` returns an e (not None), n . g' = -e n . g (to rounding).
+    Returns (body_a', body_b', info) as ``apply_impulse``, with info["dE"] and
+    info["e"] (the declared e, or None) added.
     """
-    a2, b2, info = apply_impulse(rule, shape_a, body_a, shape_b, body_b)
+    a2, b2, info = apply_impulse(rule, shape_a, body_a, shape_b, body_b, since_a, since_b)
     p0, l0, e0, pm0, lm0 = collision_invariants(shape_a, body_a, shape_b, body_b, origin)
     p1, l1, e1, pm1, lm1 = collision_invariants(shape_a, a2, shape_b, b2, origin)
     P, n, ca, cb, g = info["impulse"], info["n"], info["ca"], info["cb"], info["g"]
@@ -237,6 +253,23 @@ def check_collision(rule, shape_a, body_a, shape_b, body_b, origin=(0.0, 0.0)):
     de = float(P @ g) + 0.5 * (pmag ** 2 * (ima + imb) + ta * ta * iia + tb * tb * iib)
     assert abs((e1 - e0) - de) <= tol_e + ROUND * abs(de), \
         f"energy change {e1 - e0:.6e} differs from the recorded formula {de:.6e}; {where}"
+    # the declared law. P x n is a difference of two products of size |P| (rounding a
+    # few EPS |P|); n . g' sums terms bounded by gmag, each rounded a few times, so
+    # 4 ROUND gmag bounds its error while a 1 % error in e moves it by 0.01 e |n . g|
+    # (|n . g| > 1e-6 of the speeds in random_touching_collision)
+    if getattr(rule, "smooth", False):
+        assert abs(_cross(P, n)) <= ROUND * pmag, \
+            f"smooth rule with an impulse off the normal: P x n = {_cross(P, n):.3e}; {where}"
+    gn = float(g @ n)
+    e_law = rule.normal_restitution(gn, since_a, since_b) \
+        if hasattr(rule, "normal_restitution") else None
+    if e_law is not None:
+        g1n = float(g1 @ n)
+        assert abs(g1n + e_law * gn) <= 4.0 * ROUND * gmag, \
+            (f"n . g' = {g1n:.12e} after n . g = {gn:.12e}: restitution {-g1n / gn:.12g}, "
+             f"the rule declares e = {e_law!r} (since_a {since_a}, since_b {since_b}); "
+             f"{where}")
+    info["e"] = e_law
     info["dE"] = e1 - e0
     info["tol_e"] = tol_e
     info["gmag"] = gmag
@@ -261,14 +294,109 @@ def random_touching_collision(shape_a, shape_b, rng, speed=1.0, spin=3.0, extent
             return a, b
 
 
+def _random_since(rng):
+    """Time since a previous collision: none (inf) half the time, else log-uniform in
+    [1e-9, 1e3] (covers both sides of any history threshold such as a contact time)."""
+    return math.inf if rng.random() < 0.5 else 10.0 ** rng.uniform(-9.0, 3.0)
+
+
 def check_rule_conservation(rule, shape, other_shape=None, examples=200, seed=0):
-    """Assert ``check_collision`` for ``examples`` random contacts of two bodies of
-    ``shape`` (or ``shape`` against ``other_shape``)."""
+    """Assert ``check_collision`` (conservation, and the rule's declared law) for
+    ``examples`` random contacts of two bodies of ``shape`` (or ``shape`` against
+    ``other_shape``), each with random times since the bodies' previous collisions."""
     rng = np.random.default_rng(seed)
     other = shape if other_shape is None else other_shape
     for _ in range(examples):
         a, b = random_touching_collision(shape, other, rng)
-        check_collision(rule, shape, a, other, b, origin=rng.uniform(-5.0, 5.0, 2))
+        check_collision(rule, shape, a, other, b, origin=rng.uniform(-5.0, 5.0, 2),
+                        since_a=_random_since(rng), since_b=_random_since(rng))
+
+
+# ---------------------------------------------------------------------------------
+# the restitution law on a collision log
+
+
+def logged_collision_masses(shape, log):
+    """(J, K) of every collision of ``log`` (a ``CollisionLog`` of a scene of ``shape``).
+
+    J = |P| is the logged impulse's magnitude and n = P / J its direction (the normal,
+    for a smooth rule); the arms are ca = ``log.contact`` and cb = ca +
+    ``log.separation`` (the same point relative to j's centre), and K = 2/m +
+    ((ca x n)^2 + (cb x n)^2)/I the inverse effective mass along n, with the arm terms
+    only for shapes that rotate (the engine applies no torque to disks).
+    """
+    p = np.asarray(log.impulse, dtype=float)
+    j = np.hypot(p[:, 0], p[:, 1])
+    n = p / np.where(j > 0.0, j, 1.0)[:, None]
+    k = np.full(len(j), 2.0 / shape.mass)
+    if type(shape).rotating:
+        ca = np.asarray(log.contact, dtype=float)
+        cb = ca + np.asarray(log.separation, dtype=float)
+        arm_a = ca[:, 0] * n[:, 1] - ca[:, 1] * n[:, 0]
+        arm_b = cb[:, 0] * n[:, 1] - cb[:, 1] * n[:, 0]
+        k += (arm_a * arm_a + arm_b * arm_b) / shape.moment_of_inertia
+    return j, k
+
+
+def restitution_energy_lost(shape, log, e):
+    """The kinetic energy each logged collision must have lost if it was a smooth
+    collision with restitution ``e`` (a number, or one per collision):
+    (1 - e) / (1 + e) J^2 K / 2 (J, K: ``logged_collision_masses``).
+
+    From the law n . g' = -e n . g with P = J n: J = (1 + e) |n . g| / K, and the
+    energy lost (1 - e^2) (n . g)^2 / (2 K) written with J instead of n . g.
+    """
+    j, k = logged_collision_masses(shape, log)
+    e = np.asarray(e, dtype=float)
+    return (1.0 - e) / (1.0 + e) * 0.5 * j * j * k
+
+
+def check_logged_restitution(shape, log, e, speed):
+    """Assert that every collision of ``log`` lost the energy that restitution ``e``
+    (a number, or one per collision) predicts from the impulse it exchanged
+    (``restitution_energy_lost``); returns those predicted losses.
+
+    This ties the engine's record of each collision (impulse, arms, energy lost) to
+    the restitution law: a kernel whose impulse follows another e, or an energy record
+    that does not match the impulse, fails it. Elastic rules record no loss (the
+    engine compiles the bookkeeping out), so there it says nothing: compare the
+    kinetic energy of the states instead. ``speed`` must bound the contact velocities
+    |g| of the collisions: the recorded loss -(P . g + J^2 K / 2) carries roundings of
+    a few EPS (J |g| + J^2 K), so the tolerance per collision is
+    ROUND (J speed + J^2 K), far below the change a 1 % error in e makes.
+    """
+    j, k = logged_collision_masses(shape, log)
+    law = restitution_energy_lost(shape, log, e)
+    lost = np.asarray(log.energy_lost, dtype=float)
+    tol = ROUND * (j * float(speed) + j * j * k)
+    bad = np.flatnonzero(~(np.abs(lost - law) <= tol))
+    if len(bad):
+        q = int(bad[0])
+        ratio = 2.0 * lost[q] / (j[q] * j[q] * k[q])  # (1 - e) / (1 + e) as recorded
+        e_q = np.broadcast_to(np.asarray(e, dtype=float), lost.shape)[q]
+        raise AssertionError(
+            f"{len(bad)} of {len(lost)} logged collisions break restitution e: the first, "
+            f"bodies {int(log.i[q])} and {int(log.j[q])} at t = {float(log.time[q])!r}, "
+            f"lost {lost[q]:.12e} where e = {float(e_q)!r} and its impulse {j[q]:.6e} "
+            f"give {law[q]:.12e} (tolerance {tol[q]:.3e}); its record means e = "
+            f"{(1.0 - ratio) / (1.0 + ratio):.12g}")
+    return law
+
+
+def since_previous(log, n, last=None):
+    """(since_i, since_j): for every collision of ``log`` the time since body i's (j's)
+    previous collision, in the log or before it (``last``: each of the ``n`` bodies'
+    last collision time before the log, default none: inf), as the engine hands them to
+    a rule's kernel."""
+    prev = np.full(n, -math.inf) if last is None else np.array(last, dtype=float)
+    si = np.empty(len(log))
+    sj = np.empty(len(log))
+    for q in range(len(log)):
+        t, a, b = float(log.time[q]), int(log.i[q]), int(log.j[q])
+        si[q] = t - prev[a]
+        sj[q] = t - prev[b]
+        prev[a] = prev[b] = t
+    return si, sj
 
 
 # ---------------------------------------------------------------------------------

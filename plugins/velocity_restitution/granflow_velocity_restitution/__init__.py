@@ -70,6 +70,13 @@ class VelocityDependentRestitution(CollisionRule):
     e_min: float = attrs.field(converter=_e_min)
     b: float = attrs.field(converter=_b)
 
+    smooth = True  # the impulse is along n (granflow.testing checks it)
+
+    def normal_restitution(self, gn, since_a, since_b):
+        """The declared law, checked against the kernel by granflow.testing's
+        ``check_collision``: e(v) at the approach speed v = -gn."""
+        return float(restitution(self.e_min, self.b, -gn))
+
     @property
     def dissipative(self):
         return self.e_min < 1.0 and self.b > 0.0

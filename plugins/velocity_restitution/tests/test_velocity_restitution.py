@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import granflow as gf
-from granflow.testing import check_collision, find_overlaps
+from granflow.testing import check_collision, check_rule_conservation, find_overlaps
 from granflow.testing import strategies as gst
 from granflow.testing.contract import contact_velocity
 from granflow_velocity_restitution import VelocityDependentRestitution, restitution
@@ -29,15 +29,34 @@ def test_restitution_law():
 def test_collisions_conserve_and_restitute_at_e_of_the_impact_speed(c, e_min, b):
     rule = VelocityDependentRestitution(e_min, b)
     shape_a, body_a, shape_b, body_b = c
-    a2, b2, info = check_collision(rule, *c)  # momenta, energy, the recorded formula
+    # momenta, energy, the recorded formula, and the declared law: the impulse along
+    # n and n . g' = -e(v) n . g with the e that rule.normal_restitution promises
+    a2, b2, info = check_collision(rule, *c)
     n, g = info["n"], info["g"]
     v = -float(g @ n)
     g1 = contact_velocity(a2, b2, info["ca"], info["cb"])
     e = restitution(e_min, b, v)
+    assert info["e"] == e  # the law the kit checked is e(v)
     assert float(g1 @ n) == pytest.approx(e * v, abs=ROUND * info["gmag"] * 10)
     # energy lost (1 - e^2) v^2 / (2 K)
     lost = (1.0 - e * e) * v * v / (2.0 * info["K"])
     assert -info["dE"] == pytest.approx(lost, rel=1e-9, abs=info["tol_e"])
+
+
+def test_contract_kit_checks_the_declared_law():
+    """check_rule_conservation checks e(v) against the kernel on dumbbells and disks; a
+    rule whose declared law is not what its kernel does fails it (here the kernel's
+    e(v) declared as the constant e_min)."""
+    rule = VelocityDependentRestitution(0.5, 0.8)
+    for shape in (gf.Disk(), gf.FusedDisks.dumbbell(1.0)):
+        check_rule_conservation(rule, shape, examples=100)
+
+    class ClaimsConstant(VelocityDependentRestitution):
+        def normal_restitution(self, gn, since_a, since_b):
+            return self.e_min
+
+    with pytest.raises(AssertionError, match="declares e = 0.5"):
+        check_rule_conservation(ClaimsConstant(0.5, 0.8), gf.Disk(), examples=20)
 
 
 def test_parameters_are_checked():
