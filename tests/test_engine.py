@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import granflow as gf
-from granflow.testing import find_overlaps
+from granflow.testing import check_logged_restitution, find_overlaps
 
 EPS = np.finfo(float).eps
 
@@ -16,6 +16,15 @@ def _scene(shape, e=1.0, boundary=None):
 
 def _energy(scene, state):
     return sum(state.kinetic_energy(scene.shape))
+
+
+def _speed_bound(scene, energy):
+    """Bound on any contact velocity |g| = |v_i + w_i x ca - v_j - w_j x cb| while the
+    kinetic energy stays below ``energy`` (a periodic box: collisions only lose it):
+    each |v| <= sqrt(2 E / m), each |w| <= sqrt(2 E / I), arms <= the bounding radius."""
+    sh = scene.shape
+    return 2.0 * (np.sqrt(2.0 * energy / sh.mass)
+                  + sh.bounding_radius * np.sqrt(2.0 * energy / sh.moment_of_inertia))
 
 
 def test_sheared_dense_dumbbells_never_overlap():
@@ -99,11 +108,18 @@ def test_energy_lost_log_matches_kinetic_energy_drop(shape):
     assert abs(log.energy_lost.sum() - (e0 - e1)) <= tol
     assert abs(sim.energy_lost - (e0 - e1)) <= tol
     assert e0 - e1 > 0.05 * e0  # the run really dissipated
+    # the two sums above are outputs of the same impulses; the restitution law ties
+    # them to e: every collision lost (1 - e)/(1 + e) J^2 K / 2 of its impulse J
+    # (granflow.testing.check_logged_restitution, rounding tolerance there), and the
+    # kinetic energy of the states fell by the sum of those
+    law = check_logged_restitution(shape, log, 0.8, _speed_bound(scene, e0))
+    assert abs(law.sum() - (e0 - e1)) <= tol
 
 
 def test_log_is_physical():
     scene = _scene(gf.Disk(), 1.0)
     sim = gf.Simulation(scene, gf.initial_state(scene, 100, 0.3, seed=1))
+    e0 = _energy(scene, sim.state)
     log = sim.advance(2.0)
     assert len(log) > 100
     assert np.all(np.diff(log.time) >= 0.0) and log.time[0] > 0.0 and log.time[-1] <= 2.0
@@ -113,7 +129,11 @@ def test_log_is_physical():
     assert np.all(np.einsum("ij,ij->i", log.separation, log.impulse) > 0.0)
     cross = log.separation[:, 0] * log.impulse[:, 1] - log.separation[:, 1] * log.impulse[:, 0]
     assert np.all(np.abs(cross) <= 1e-12 * np.hypot(*log.impulse.T))
-    assert np.all(log.energy_lost == 0.0)
+    # elastic: the kinetic energy of the states is unchanged (the log's energy_lost is
+    # compiled out for e = 1, so it could not tell). Each collision rounds the pair's
+    # energy (<= e0) a few times, as a random walk over the collisions: 10 EPS sqrt(c)
+    # e0; an inelastic kernel loses a fraction of order 1 - e^2 per collision
+    assert abs(_energy(scene, sim.state) - e0) <= 10.0 * EPS * np.sqrt(len(log)) * e0
 
 
 def test_aspect_zero_dumbbell_follows_disk_trajectory():

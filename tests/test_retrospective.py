@@ -7,7 +7,7 @@ import pytest
 import granflow as gf
 from granflow.integrators import Retrospective
 from granflow.observables import CollisionFrequency, GranularTemperature, collect, observe
-from granflow.testing import find_overlaps
+from granflow.testing import check_logged_restitution, find_overlaps
 
 EPS = np.finfo(float).eps
 
@@ -27,11 +27,13 @@ def test_elastic_conservation(shape):
 
     Every executed collision applies +-P to the pair (momentum exact to a few roundings
     per collision) with an elastic impulse (energy exact to a few roundings of the
-    pair's energy). What the method gets wrong - missed collisions (pairs passing
+    pair's energy, <= e0). What the method gets wrong - missed collisions (pairs passing
     through), dropped secondary collisions, overlaps left - exchanges no impulse, so it
     changes trajectories but not the kinetic energy: the energy tolerance is the
-    rounding random walk of the exact engine (test_engine), not a function of dt.
-    A coarse step (dt = 0.05, several collisions per body per step) is used on purpose.
+    rounding random walk of the exact engine (test_engine), 10 EPS sqrt(collisions) e0,
+    not a function of dt. (The engine's own energy_lost is compiled out for e = 1, so
+    only the states can tell.) A coarse step (dt = 0.05, several collisions per body
+    per step) is used on purpose.
     """
     scene = _scene(shape)
     state = gf.initial_state(scene, 100, 0.4, seed=7)
@@ -45,11 +47,10 @@ def test_elastic_conservation(shape):
     st = sim.state
     assert c["collisions"] > 2000
     assert c["missed"] + c["dropped"] + c["overlap_steps"] > 0  # it did get things wrong
-    assert abs(_energy(scene, st) - e0) <= 1e-10 * e0
+    assert abs(_energy(scene, st) - e0) <= 10.0 * EPS * np.sqrt(c["collisions"]) * e0
     vmax = float(np.abs(st.velocities).max())
     p1 = st.velocities.sum(axis=0) * shape.mass
     assert np.all(np.abs(p1 - p0) <= 4.0 * c["collisions"] * EPS * vmax * shape.mass)
-    assert sim.energy_lost == 0.0
 
 
 def test_energy_lost_matches_kinetic_energy_drop():
@@ -64,6 +65,15 @@ def test_energy_lost_matches_kinetic_energy_drop():
     assert abs(log.energy_lost.sum() - (e0 - e1)) <= tol
     assert abs(sim.energy_lost - (e0 - e1)) <= tol
     assert e0 - e1 > 0.05 * e0
+    # the restitution law, independently of the engine's energy bookkeeping: every
+    # collision lost (1 - e)/(1 + e) J^2 K / 2 of its impulse J, and the states' kinetic
+    # energy fell by the sum. Contact speeds: a periodic box only loses energy, so
+    # |v| <= sqrt(2 e0 / m), |w| <= sqrt(2 e0 / I), arms <= the bounding radius
+    sh = scene.shape
+    speed = 2.0 * (np.sqrt(2.0 * e0 / sh.mass)
+                   + sh.bounding_radius * np.sqrt(2.0 * e0 / sh.moment_of_inertia))
+    law = check_logged_restitution(sh, log, 0.8, speed)
+    assert abs(law.sum() - (e0 - e1)) <= tol
 
 
 def test_small_step_reproduces_event_driven_collisions():
