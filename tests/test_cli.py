@@ -88,7 +88,7 @@ def test_scene_toml_from_docs_and_its_keys(tmp_path, capsys):
     (["run", "--strain", "-1"], "strain"),
     (["run", "--equilibrate", "soon"], "equilibrate"),
     (["run", "--target-error", "S"], "NAME=ERROR"),
-    (["run", "--target-error", "nonsense=1"], "unknown result"),
+    (["run", "--target-error", "nonsense=1"], "does not measure"),
     (["run", "--resume"], "--resume needs --out"),
     (["run", "--resume", "--out", "missing.h5"], "no such file"),
     (["run", "missing.toml"], "no such file"),
