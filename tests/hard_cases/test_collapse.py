@@ -11,7 +11,7 @@ import textwrap
 
 import pytest
 
-from conftest import run_isolated
+from hard_case_helpers import run_isolated
 
 # the cold dense scene of both tests: e = 0.3, area fraction 0.7 dumbbells (L/D = 0.5),
 # no shear, the melt's speeds divided by 100

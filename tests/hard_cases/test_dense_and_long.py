@@ -8,7 +8,7 @@ import pytest
 import granflow as gf
 from granflow.testing import find_overlaps
 
-from conftest import EPS, energy, momentum, scene
+from hard_case_helpers import EPS, energy, momentum, scene
 
 # Events (collisions, cell crossings, stale candidates re-predicted) per collision over
 # a chunk: 1.03-1.14 in the dense sheared fluid, up to 1.66 for the elastic disks (a

@@ -9,7 +9,7 @@ import granflow as gf
 from granflow.integrators import Retrospective
 from granflow.testing import brute_force_time_to_contact, find_overlaps
 
-from conftest import energy, scene
+from hard_case_helpers import energy, scene
 
 SHAPE = gf.FusedDisks.dumbbell(1.0)
 

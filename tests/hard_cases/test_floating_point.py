@@ -6,7 +6,7 @@ import pytest
 import granflow as gf
 from granflow.testing import find_overlaps
 
-from conftest import EPS, energy, run_isolated, scene
+from hard_case_helpers import EPS, energy, run_isolated, scene
 
 
 @pytest.mark.parametrize("shape", [gf.Disk(), gf.FusedDisks.dumbbell(1.0)],

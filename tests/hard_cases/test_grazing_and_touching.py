@@ -8,7 +8,7 @@ import pytest
 import granflow as gf
 from granflow.testing import find_overlaps
 
-from conftest import energy, scene
+from hard_case_helpers import energy, scene
 
 
 def _two(shape, pos_b, vel_a, vel_b=(0.0, 0.0), box=(20.0, 20.0), angles=(0.0, 0.0),

@@ -3,7 +3,7 @@
 import pytest
 
 import granflow as gf  # noqa: F401 (used by the parametrised shape expressions)
-from conftest import run_isolated
+from hard_case_helpers import run_isolated
 
 CODE = """
 import math, numpy as np, granflow as gf
