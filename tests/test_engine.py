@@ -94,6 +94,65 @@ def test_lees_edwards_conserves_y_momentum():
 
 @pytest.mark.parametrize("shape", [gf.Disk(), gf.FusedDisks.dumbbell(1.0)],
                          ids=["disk", "dumbbell"])
+def test_overlapping_approaching_pair_collides_at_once(shape):
+    """The stable rule (Bannerman et al. 2014): bodies left overlapping by a rounding-
+    sized 1e-10 D (below the engine's overlap tolerance, 1e-9 of the range) and
+    approaching collide at once, dt = 0. Head-on (dumbbells tip to tip, not spinning),
+    equal masses, e = 1: by hand the velocities are exchanged at t = 0 and the bodies
+    part. Without the rule they would pass through each other."""
+    reach = 1.0 + (1.0 if type(shape).rotating else 0.0)  # centre distance at contact
+    d = reach - 1e-10
+    state = gf.State([[5.0, 10.0], [5.0 + d, 10.0]], [[1.0, 0.0], [-1.0, 0.0]],
+                     np.zeros(2), np.zeros(2), [20.0, 20.0])
+    scene = _scene(shape)
+    sim = gf.Simulation(scene, state)
+    log = sim.advance(1.0)
+    assert len(log) == 1 and log.time[0] == 0.0
+    np.testing.assert_allclose(sim.state.velocities, [[-1.0, 0.0], [1.0, 0.0]], atol=1e-12)
+    np.testing.assert_allclose(sim.state.positions[:, 0], [4.0, 6.0 + d], atol=1e-12)
+    assert find_overlaps(scene, sim.state) == []
+
+
+@pytest.mark.parametrize("integrator", ["event_driven", "retrospective"])
+@pytest.mark.parametrize("velocity, crossings", [((0.3, 2.3), 2), ((-0.2, -1.7), -2)],
+                         ids=["up", "down"])
+def test_lees_edwards_boundary_crossings_by_hand(integrator, velocity, crossings):
+    """A body that crosses the sheared boundary k times (k > 0 up, k < 0 down) follows
+    the Lees-Edwards rule - through the top it re-enters at the bottom with x -= the
+    offset at that instant and v_x -= shear_rate ly - which sums, whatever the crossing
+    times, to y = y0 + vy t - k ly, v_x = vx - k shear_rate ly and
+    x = x0 + vx t - k (offset0 + shear_rate ly t) (mod lx), k = floor((y0 + vy t) / ly);
+    the offset is offset0 + shear_rate ly t (mod lx). Computed here by hand; a wrong
+    velocity jump, offset or sign is an error of order one. Two disks lx / 2 apart in
+    x moving alike (so they never meet: the log stays empty). Tolerance: positions of
+    size ~100 after ~10 roundings each (~1000 steps for Retrospective): 1e-11."""
+    from granflow.integrators import Retrospective
+    rate, lx, ly, offset0, duration = 0.7, 12.0, 10.0, 3.25, 9.0
+    scene = _scene(gf.Disk(), 1.0, gf.LeesEdwards(rate))
+    pos = np.array([[2.0, 2.0], [8.0, 2.0]])
+    vel = np.array([velocity, velocity])
+    state = gf.State(pos, vel, np.zeros(2), np.zeros(2), [lx, ly], shear_offset=offset0)
+    sim = gf.Simulation(scene, state,
+                        Retrospective(0.01) if integrator == "retrospective" else None)
+    log = sim.advance(duration)
+    assert len(log) == 0
+    st = sim.state
+    k = np.floor((pos[:, 1] + vel[:, 1] * duration) / ly)
+    assert k.tolist() == [crossings, crossings]
+    y = pos[:, 1] + vel[:, 1] * duration - k * ly
+    vx = vel[:, 0] - k * rate * ly
+    x = np.mod(pos[:, 0] + vel[:, 0] * duration - k * (offset0 + rate * ly * duration), lx)
+    np.testing.assert_allclose(st.velocities[:, 0], vx, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(st.velocities[:, 1], vel[:, 1])
+    np.testing.assert_allclose(st.positions[:, 1], y, rtol=0, atol=1e-11)
+    dx = np.mod(st.positions[:, 0] - x + lx / 2, lx) - lx / 2  # periodic in x
+    np.testing.assert_allclose(dx, 0.0, rtol=0, atol=1e-11)
+    # (Retrospective adds the offset step by step: 900 roundings of ~1e-15)
+    assert st.shear_offset == pytest.approx((offset0 + rate * ly * duration) % lx, abs=1e-11)
+
+
+@pytest.mark.parametrize("shape", [gf.Disk(), gf.FusedDisks.dumbbell(1.0)],
+                         ids=["disk", "dumbbell"])
 def test_energy_lost_log_matches_kinetic_energy_drop(shape):
     """(f) sum of CollisionLog.energy_lost == drop of kinetic energy (inelastic)."""
     scene = _scene(shape, 0.8)

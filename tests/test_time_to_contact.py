@@ -311,6 +311,21 @@ def test_disks_match_the_closed_form_root(pair, t_max):
     _check_disk_root(da, db, a, b, t_max)
 
 
+@pytest.mark.parametrize("shape", [gf.Disk(), gf.FusedDisks.dumbbell(1.0)],
+                         ids=["disk", "dumbbell"])
+@pytest.mark.parametrize("overlap", [1e-12, 1e-6, 0.1])
+def test_overlapping_pairs_touch_now_if_and_only_if_approaching(shape, overlap):
+    """The stable rule by hand: overlapping (centres reach - overlap apart, dumbbells tip
+    to tip and not spinning) and approaching is a contact now, t = 0; overlapping and
+    receding is none (a receding pair never comes back here: inf)."""
+    reach = 1.0 + (1.0 if type(shape).rotating else 0.0)
+    b = Body([0.0, 0.0], [0.0, 0.0])
+    closing = Body([reach - overlap, 0.0], [-1.0, 0.3])
+    opening = Body([reach - overlap, 0.0], [1.0, 0.3])
+    assert time_to_contact(shape, closing, shape, b, 5.0) == 0.0
+    assert time_to_contact(shape, opening, shape, b, 5.0) == math.inf
+
+
 def test_disk_roots_by_hand():
     """Head-on at relative speed 2 from centre distance 3: sigma = 1 is reached at
     t = (3 - 1) / 2 = 1 exactly; with impact parameter 0.6 at t = (3 - 0.8) / 2 = 1.1
