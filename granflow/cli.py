@@ -1,31 +1,44 @@
-"""The ``granflow`` command line.
+"""The granflow command line.
 
-``granflow run [scene.toml] [flags]``  run a scene (default: the built-in one, 216
-    dumbbells, L/D = 1, area fraction 0.5, e = 0.8, Lees-Edwards shear rate 1, strain
-    20): equilibrate, measure, print collisions, collisions per second, the mean
-    translational and rotational kinetic energy per body and the summary; with
-    ``--out`` write the HDF5 run file, with ``--resume`` continue it.
-``granflow summary run.h5 [--json]``   every result with its error.
-``granflow snapshot run.h5 -o snap.png``  the bodies, to scale, with their images.
-``granflow profiles run.h5 -o prof.png``  profiles across the channel (figure 3).
-``granflow bench``  speed benchmarks; ``granflow bench accuracy`` speed against error
-    of the two integrators (``granflow bench --help``).
+granflow run [scene.toml] [flags]: run a scene (default: the built-in one, 216
+    dumbbells, L/D 1, area fraction 0.5, e 0.8, Lees-Edwards shear rate 1, strain 20):
+    print the scene, equilibrate, measure, print collisions, collisions per second, the
+    mean translational and rotational kinetic energy per body and the summary; with
+    --out write the HDF5 run file, with --resume continue it.
+granflow summary run.h5 [--json]: what the file holds (scene, status) and every result
+    with its error.
+granflow snapshot run.h5 -o snap.png: the bodies, to scale, with their images.
+granflow profiles run.h5 -o prof.png: profiles across the channel (figure 3).
+granflow bench: speed benchmarks (granflow bench --help).
+--plugin MODULE (any command, repeatable) imports a plugin module first.
 
-Keys and defaults of ``run``: ``granflow.config``. Bad input: one line on stderr and
-exit code 2.
+Keys and defaults of run: granflow.config. Every failure caused by the input (flags,
+scene file, run file, output file, memory) ends in main: one line "granflow: error:
+..." on stderr and exit code 2; an internal error still shows its traceback. A closed
+stdout (granflow run | head -1) ends the command quietly.
 """
 
 import argparse
+import importlib
 import json
 import math
 import os
 import sys
 import time
+import warnings
 
 from .config import DEFAULTS
 from .errors import GranflowError, ParameterError
 
 DEFAULT_SCENE = dict(DEFAULTS)   # the built-in scene (also used by granflow bench)
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 141           # 128 + SIGPIPE, as a shell reports a tool stopped by it
+COMPILE_NOTICE = ("granflow: compiling the event loop for this scene type (about 10-30 s, "
+                  "once per machine; cached in {})")
+COMPILE_NOTICE_UNSURE = ("granflow: loading the event loop for this scene type (compiling "
+                         "it the first time takes about 10-30 s, once per machine; cached "
+                         "in {})")
 
 
 class _Usage(Exception):
@@ -34,25 +47,56 @@ class _Usage(Exception):
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
-        raise _Usage(f"{self.prog}: error: {message}")
+        raise _Usage(f"{message} (see {self.prog} --help)")
+
+
+def _default(key):
+    value = DEFAULTS[key]
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def _run_arguments(p):
-    p.add_argument("scene", nargs="?", help="scene TOML file (docs/scene.toml)")
-    p.add_argument("--shape", choices=("disk", "dumbbell"))
-    p.add_argument("--aspect", type=float, help="L/D of the dumbbell")
-    p.add_argument("--area-fraction", type=float)
-    p.add_argument("--restitution", type=float, help="normal restitution e")
-    p.add_argument("--shear-rate", type=float, help="0 for a periodic box")
-    p.add_argument("--n", type=int, help="number of bodies")
-    p.add_argument("--strain", type=float, help="strain to measure (default 20)")
-    p.add_argument("--equilibrate", help="'auto' (default) or a strain")
-    p.add_argument("--sample-every", type=float, help="strain between samples")
-    p.add_argument("--seed", type=int)
-    p.add_argument("--out", help="HDF5 run file to write (none by default)")
-    p.add_argument("--target-error", help="e.g. S=0.005,T=0.01 (relative for T)")
-    p.add_argument("--resume", action="store_true", help="continue the run in --out")
-    p.add_argument("--no-progress", action="store_true", help="no progress line")
+    p.add_argument("scene", nargs="?",
+                   help="scene TOML file with the keys of these flags (docs/scene.toml); "
+                        "flags given here override it")
+    p.add_argument("--shape", choices=("disk", "dumbbell"),
+                   help=f"body shape (default {_default('shape')})")
+    p.add_argument("--aspect", type=float, metavar="L/D",
+                   help="dumbbells only: distance of the two disk centres over the disk "
+                        f"diameter (default {_default('aspect')})")
+    p.add_argument("--area-fraction", type=float, metavar="PHI",
+                   help="N times the body area over the box area, in (0, 1) (default "
+                        f"{_default('area_fraction')})")
+    p.add_argument("--restitution", type=float, metavar="E",
+                   help="normal coefficient of restitution, in (0, 1] (default "
+                        f"{_default('restitution')})")
+    p.add_argument("--shear-rate", type=float, metavar="RATE",
+                   help="Lees-Edwards shear rate in 1/time; 0 for a periodic box without "
+                        f"shear (default {_default('shear_rate')})")
+    p.add_argument("--n", type=int, help=f"number of bodies (default {_default('n')})")
+    p.add_argument("--strain", type=float,
+                   help="strain to measure after equilibration (time x shear rate, or "
+                        "time without shear); the most with --target-error (default "
+                        f"{_default('strain')})")
+    p.add_argument("--equilibrate", metavar="auto|STRAIN",
+                   help="auto: run until a steady state is detected; or a strain to run "
+                        f"before measuring (default {_default('equilibrate')})")
+    p.add_argument("--sample-every", type=float, metavar="STRAIN",
+                   help=f"strain between samples (default {_default('sample_every')})")
+    p.add_argument("--seed", type=int,
+                   help=f"seed of the initial state, an integer >= 0 (default "
+                        f"{_default('seed')})")
+    p.add_argument("--out", metavar="FILE",
+                   help="HDF5 run file to write; an existing file is never overwritten "
+                        "(default: none, nothing is written)")
+    p.add_argument("--target-error", metavar="NAME=ERROR,...",
+                   help="stop once these standard errors are reached, e.g. "
+                        "S=0.005,T=0.01: relative for results with units such as T, "
+                        "absolute for dimensionless ones such as S (default: none)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the run in the --out file (or finish a killed one)")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress line and no compile notice on stderr")
 
 
 def _given(args):
@@ -61,9 +105,120 @@ def _given(args):
     return {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
 
 
+def _check_out(path):
+    """ParameterError unless a new run file can be written at ``path`` (that it does
+    not exist yet is ``run.check_new_file``'s check)."""
+    if os.path.isdir(path):
+        raise ParameterError(f"{path} is a folder, not a run file: give --out a file name "
+                             f"(for example {os.path.join(path, 'run.h5')})")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ParameterError(f"cannot write {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ParameterError(f"cannot write {path}: the folder {folder} is not writable")
+
+
+def _check_run_file(path):
+    """ParameterError if ``path`` is a folder (open_run reports the other cases)."""
+    if os.path.isdir(path):
+        raise ParameterError(f"{path} is a folder, not a run file")
+
+
+def available_memory():
+    """Bytes of memory this process can still get: MemAvailable of /proc/meminfo (else
+    the free physical pages), or less under a cgroup v2 memory limit; None if unknown."""
+    have = None
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    have = int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    if have is None:
+        try:
+            have = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        except (AttributeError, OSError, ValueError):
+            pass
+    try:
+        with open("/sys/fs/cgroup/memory.max") as f:
+            limit = f.read().strip()
+        with open("/sys/fs/cgroup/memory.current") as f:
+            used = int(f.read())
+        if limit != "max":
+            room = int(limit) - used
+            have = room if have is None else min(have, room)
+    except (OSError, ValueError):
+        pass
+    return have
+
+
+def _gb(nbytes):
+    return f"{nbytes / 1e9:.3g} GB"
+
+
+def _check_memory(scene, n, area_fraction, strain, sample_every):
+    """ParameterError if the estimated memory of a run (``config.memory_needed``)
+    exceeds what is available."""
+    from . import config
+
+    need = config.memory_needed(scene, n, area_fraction, strain, sample_every)
+    have = available_memory()
+    if have is None or need <= have:
+        return
+    if not math.isfinite(need):
+        raise ParameterError(f"strain {strain:g} at sample_every {sample_every:g} is more "
+                             "samples than any memory holds")
+    samples = strain / sample_every
+    for_samples = samples * (config.MEMORY_PER_SAMPLE + config.MEMORY_PER_SAMPLE_BODY * n)
+    raise ParameterError(
+        f"this run needs about {_gb(need)} of memory ({_gb(need - for_samples)} for {n} "
+        f"bodies at area fraction {area_fraction:g}, {_gb(for_samples)} for {samples:.3g} "
+        f"samples), more than the {_gb(have)} available on this machine: use fewer "
+        "bodies, or fewer samples (a shorter --strain or a longer --sample-every)")
+
+
+def loops_cached(scene, n, melt):
+    """Whether numba's on-disk cache holds the compiled event loops that a run of
+    ``scene`` with ``n`` bodies uses (with and without a collision log, and with
+    ``melt`` the elastic periodic loop that initial_state melts rotating shapes with);
+    None if this numba does not say. Importing the loops compiles nothing."""
+    from .boundaries import Periodic
+    from .integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
+    from .rules import NormalRestitution
+    from .scene import Scene
+
+    prefetch = n >= PREFETCH_MIN_BODIES
+    wanted = [(scene, False), (scene, True)]
+    if melt and type(scene.shape).rotating:
+        wanted.append((Scene(scene.shape, NormalRestitution(1.0), Periodic()), False))
+    for s, record in wanted:
+        dispatcher = loop_for(s, record, prefetch).run
+        index = getattr(getattr(getattr(dispatcher, "_cache", None), "_cache_file", None),
+                        "_index_path", None)
+        if index is None:
+            return None
+        if not os.path.exists(index):
+            return False
+    return True
+
+
+def _compile_notice(scene, n, melt, progress):
+    """Say on stderr that a cold start compiles (only with progress on)."""
+    if not progress:
+        return
+    from .codegen import cache_dir
+
+    cached = loops_cached(scene, n, melt)
+    if cached is not True:
+        notice = COMPILE_NOTICE if cached is False else COMPILE_NOTICE_UNSURE
+        print(notice.format(cache_dir()), file=sys.stderr, flush=True)
+
+
 def _run(args):
     import granflow as gf
     from . import config
+    from .run import CHECKPOINT_EVERY, RunSettings, check_new_file
 
     given = config.read_toml(args.scene) if args.scene else {}
     given.update(_given(args))
@@ -74,23 +229,37 @@ def _run(args):
         if not cfg["out"]:
             raise ParameterError("--resume needs --out (or out in the scene file): the "
                                  "run file to continue")
-        from .io.read import open_run
+        from .io.layout import loads
+        from .io.read import open_run, scene_of
 
-        sim = gf.load(cfg["out"]).simulation()
+        _check_run_file(cfg["out"])
         with open_run(cfg["out"]) as f:
+            scene = scene_of(f)
             n, phi = int(f.attrs["n_bodies"]), float(f.attrs["area_fraction"])
-        why = config.scene_mismatch(cfg, given, sim.scene, n, phi)
+            settings = loads(f.attrs["settings"])
+        why = config.scene_mismatch(cfg, given, scene, n, phi)
         if why:
             raise ParameterError(f"{cfg['out']} holds a run of another scene: {why}")
-        scene = sim.scene
+        strain = cfg["strain"] if "strain" in given else None   # None: the file's
+        _check_memory(scene, n, phi, strain or settings["strain"], settings["sample_every"])
+        print(f"scene: {config.describe(scene, n, phi)} (continuing {cfg['out']})",
+              flush=True)
+        _compile_notice(scene, n, False, progress)
+        sim = gf.load(cfg["out"]).simulation()
         start = time.perf_counter()
-        sim.run(strain=given.get("strain"), target_error=cfg["target_error"],
-                progress=progress)
+        sim.run(strain=strain, target_error=cfg["target_error"], progress=progress)
     else:
         scene = config.build_scene(cfg)
-        from .run import check_new_file
-
-        check_new_file(cfg["out"])
+        RunSettings.checked(cfg["strain"], cfg["equilibrate"], cfg["sample_every"],
+                            cfg["target_error"], CHECKPOINT_EVERY)
+        if cfg["out"]:
+            _check_out(cfg["out"])
+            check_new_file(cfg["out"])
+        _check_memory(scene, cfg["n"], cfg["area_fraction"], cfg["strain"],
+                      cfg["sample_every"])
+        line = config.describe(scene, cfg["n"], cfg["area_fraction"], cfg["seed"])
+        print(f"scene: {line}", flush=True)
+        _compile_notice(scene, cfg["n"], True, progress)
         state = gf.initial_state(scene, cfg["n"], cfg["area_fraction"], seed=cfg["seed"])
         sim = gf.Simulation(scene, state)
         for record in (False, True):      # loads (or compiles) both loops
@@ -104,9 +273,6 @@ def _run(args):
     final = sim.state
     trans, rot = final.kinetic_energy(scene.shape)
     info = results.info
-    kind = "dumbbells" if type(scene.shape).rotating else "disks"
-    print(f"scene: {final.n} {kind}, {scene.shape.to_dict()}, {scene.rule.to_dict()}, "
-          f"{scene.boundary.to_dict()}")
     print(f"start-up (initial state + compiled loop): {start - t0:.2f} s")
     print(f"equilibration: {_equilibration(info)}")
     print(f"measured strain {info['strain']:g} in {info['samples']} samples, stopped by "
@@ -115,7 +281,8 @@ def _run(args):
     print(f"collisions: {info['collisions']}")
     print(f"collisions per second: {sim.counters['collisions'] / max(wall, 1e-9):.4g} "
           f"(all collisions of this session, wall {wall:.2f} s with sampling)")
-    print(f"mean translational kinetic energy per body (lab frame): {trans / final.n:.6g}")
+    print("mean translational kinetic energy per body (lab frame, so it includes the mean "
+          f"shear flow; T is the fluctuation part): {trans / final.n:.6g}")
     print(f"mean rotational kinetic energy per body: {rot / final.n:.6g}")
     print(f"overlapping pairs at the end: {len(gf.testing.find_overlaps(scene, final))}")
     print()
@@ -138,71 +305,194 @@ def _equilibration(info):
 def _json_safe(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_json_safe(v) for v in value]
     return value
 
 
-def _summary(args):
-    from .io import load
+def _status(path, info, settings):
+    """("finished" or "interrupted", a sentence saying so)."""
+    if info.get("phase") == "done":
+        return "finished", f"finished (stopped by {info.get('stopped_by')})"
+    resume = f"continue with granflow run --resume --out {path}"
+    if info.get("phase") == "equilibrate":
+        return "interrupted", (f"interrupted while equilibrating, at strain "
+                               f"{info.get('equilibrate_strain', 0):g} ({resume})")
+    return "interrupted", (f"interrupted at measured strain {info.get('strain', 0):g} of "
+                           f"{settings.get('strain', math.nan):g} ({resume})")
 
+
+def _summary(args):
+    from . import config
+    from .io import load
+    from .io.layout import loads
+    from .io.read import open_run, scene_of
+
+    _check_run_file(args.file)
+    with open_run(args.file) as f:
+        scene = scene_of(f)
+        n, phi = int(f.attrs["n_bodies"]), float(f.attrs["area_fraction"])
+        settings = loads(f.attrs["settings"])
+        seed = f.attrs.get("seed")
+    seed = None if seed is None else int(seed)
     results = load(args.file)
+    info = results.info
+    status, sentence = _status(args.file, info, settings)
     if args.json:
-        print(json.dumps({k: _json_safe(v) for k, v in results.summary().items()}))
-    else:
-        print(results.table())
+        data = {k: _json_safe(v) for k, v in results.summary().items()}
+        data.update(scene=_json_safe(scene.to_dict()), n=n, area_fraction=phi, seed=seed,
+                    status=status)
+        print(json.dumps(data))
+        return 0
+    print(f"file: {args.file}")
+    print(f"scene: {config.describe(scene, n, phi)}")
+    print(f"seed: {'not stored in the file' if seed is None else seed}")
+    print(f"measured strain: {info.get('strain', 0):g} of "
+          f"{settings.get('strain', math.nan):g}, after equilibrating for strain "
+          f"{info.get('equilibrate_strain', 0):g}")
+    print(f"status: {sentence}")
+    print()
+    print(results.table())
     return 0
 
 
 def _plot(args):
     from . import plots
 
-    if not os.path.exists(os.path.dirname(os.path.abspath(args.output))):
-        raise ParameterError(f"cannot write {args.output}: its folder does not exist")
+    _check_run_file(args.file)
+    folder = os.path.dirname(os.path.abspath(args.output))
+    if not os.path.isdir(folder):
+        raise ParameterError(f"cannot write {args.output}: the folder {folder} does not "
+                             "exist")
+    plots.check_output(args.output)
     getattr(plots, args.command)(args.file, args.output)
     print(f"wrote {args.output}")
     return 0
 
 
+def _bench(args):
+    from .bench import main as bench_main
+
+    return bench_main(args)
+
+
+COMMANDS = {"run": _run, "summary": _summary, "snapshot": _plot, "profiles": _plot,
+            "bench": _bench}
+
+
+def _plugin_argument(parser, dest):
+    parser.add_argument("--plugin", action="append", default=None, dest=dest,
+                        metavar="MODULE",
+                        help="import this module first (a plugin that calls "
+                             "granflow.register), so that run files with its components "
+                             "can be read; searched on the Python path and in the current "
+                             "folder; repeatable")
+
+
 def _parser():
-    parser = _Parser(prog="granflow", description=__doc__.split("\n")[0])
-    sub = parser.add_subparsers(dest="command", required=True)
-    _run_arguments(sub.add_parser("run", help="run a scene (default: the built-in one)"))
-    s = sub.add_parser("summary", help="results of a run file")
-    s.add_argument("file")
-    s.add_argument("--json", action="store_true", help="one JSON object")
-    for name, what in (("snapshot", "snapshot of the bodies"),
-                       ("profiles", "profiles across the channel")):
-        p = sub.add_parser(name, help=f"{what} (PNG, needs matplotlib)")
-        p.add_argument("file")
-        p.add_argument("-o", "--output", default=f"{name}.png", help="image file")
+    parser = _Parser(
+        prog="granflow",
+        description="Event-driven simulation of hard granular particles in 2D: run a "
+                    "scene, read its run file, draw it.",
+        epilog="Bad input gets one line on stderr and exit code 2. 'granflow COMMAND "
+               "--help' lists the flags of a command.")
+    _plugin_argument(parser, "plugin")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    subs = []
+    p = sub.add_parser("run", help="run a scene (default: the built-in one)",
+                       description="Run a scene: the built-in one (216 dumbbells, L/D 1, "
+                                   "area fraction 0.5, e 0.8, Lees-Edwards shear rate 1), "
+                                   "changed by a scene file and the flags. It prints the "
+                                   "scene, then what the run measured.")
+    _run_arguments(p)
+    subs.append(p)
+    s = sub.add_parser("summary", help="what a run file holds: scene, status, results",
+                       description="The scene, status and results of a run file, each "
+                                   "result with its standard error.")
+    s.add_argument("file", help="HDF5 run file (granflow run --out)")
+    s.add_argument("--json", action="store_true", help="one JSON object instead of text")
+    subs.append(s)
+    for name, what in (("snapshot", "the bodies of the last checkpoint, to scale"),
+                       ("profiles", "profiles across the channel, one panel each")):
+        p = sub.add_parser(name, help=f"{what} (an image, needs matplotlib)",
+                           description=f"Draw {what} into an image file.")
+        p.add_argument("file", help="HDF5 run file (granflow run --out)")
+        p.add_argument("-o", "--output", default=f"{name}.png",
+                       help=f"image file; its suffix sets the format (default {name}.png)")
+        subs.append(p)
     from .bench import add_arguments
 
-    add_arguments(sub.add_parser("bench", help="speed and accuracy benchmarks"))
+    b = sub.add_parser("bench", help="speed and accuracy benchmarks",
+                       description="Speed and accuracy benchmarks of the engine.")
+    add_arguments(b)
+    subs.append(b)
+    for p in subs:
+        _plugin_argument(p, "plugin_after")
     return parser
 
 
-def main(argv=None):
-    parser = _parser()
-    try:
-        args = parser.parse_args(argv)
-    except _Usage as exc:
-        print(exc, file=sys.stderr)
-        return 2
-    except SystemExit as exc:       # --help
-        return int(exc.code or 0)
-    commands = {"run": _run, "summary": _summary, "snapshot": _plot, "profiles": _plot}
-    try:
-        if args.command in commands:
-            return commands[args.command](args)
-        from .bench import main as bench_main
+def _import_plugins(modules):
+    """Import each plugin module (ParameterError naming it if it fails)."""
+    for name in modules:
+        added = os.getcwd() not in sys.path
+        if added:
+            sys.path.append(os.getcwd())
+        try:
+            importlib.import_module(name)
+        except Exception as exc:  # the plugin's own code: whatever it raises is input
+            hint = f" (give the module name, {name[:-3]!r})" if name.endswith(".py") else ""
+            raise ParameterError(f"cannot import plugin module {name!r}{hint}: "
+                                 f"{type(exc).__name__}: {exc}") from None
+        finally:
+            if added:
+                sys.path.remove(os.getcwd())
 
-        return bench_main(args)
-    except GranflowError as exc:
-        print(f"granflow: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("granflow: interrupted (the run file keeps its last checkpoint)",
-              file=sys.stderr)
-        return 130
+
+def _warning(message, category, filename, lineno, file=None, line=None):
+    print(f"granflow: warning: {' '.join(str(message).split())}",
+          file=sys.stderr if file is None else file)
+
+
+def _error(exc):
+    print(f"granflow: error: {' '.join(str(exc).split())}", file=sys.stderr)
+    return EXIT_BAD_INPUT
+
+
+def _quiet_stdout():
+    """Point stdout at /dev/null, so that nothing more fails on the closed pipe."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # stdout is no file (tests)
+        pass
+
+
+def main(argv=None):
+    """Run the command line ``argv`` (default: sys.argv[1:]); returns the exit code:
+    0, 2 for bad input (one line on stderr), 130 if interrupted, 141 if stdout was
+    closed early."""
+    with warnings.catch_warnings():
+        warnings.showwarning = _warning
+        try:
+            try:
+                args = _parser().parse_args(argv)
+            except SystemExit as exc:       # --help
+                return int(exc.code or 0)
+            _import_plugins((args.plugin or []) + (args.plugin_after or []))
+            status = COMMANDS[args.command](args)
+            sys.stdout.flush()
+            return status
+        except (_Usage, GranflowError) as exc:
+            return _error(exc)
+        except BrokenPipeError:
+            _quiet_stdout()
+            return EXIT_BROKEN_PIPE
+        except KeyboardInterrupt:
+            print("granflow: interrupted (the run file keeps its last checkpoint)",
+                  file=sys.stderr)
+            return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ Keys (TOML names; the flags spell ``_`` as ``-``), defaults = the built-in scene
 
 =============== =========== =====================================================
 shape           "dumbbell"  "dumbbell" (two fused disks) or "disk"
-aspect          1.0         L/D of the dumbbell (ignored for disks)
+aspect          1.0         L/D of the dumbbell (dumbbells only: refused for disks)
 n               216         number of bodies
 area_fraction   0.5         N A_body / box area
 restitution     0.8         normal coefficient of restitution e, in (0, 1]
@@ -12,13 +12,18 @@ shear_rate      1.0         Lees-Edwards shear rate (1 / tau); 0 = periodic box
 strain          20.0        strain to measure (time x shear rate; time if unsheared)
 equilibrate     "auto"      "auto" or a strain run before measuring
 sample_every    0.1         strain between samples
-seed            1           seed of the initial state
-out             (none)      HDF5 run file to write
+seed            1           seed of the initial state, an integer >= 0
+out             (none)      HDF5 run file to write (its folder must exist)
 target_error    (none)      "S=0.005,T=0.01" or a TOML table {S = 0.005, T = 0.01}
 =============== =========== =====================================================
+
+``describe`` turns a scene into the one line the command line prints, and
+``memory_needed`` estimates the memory a new run takes, so that ``granflow run`` can
+refuse a run that would not fit before it allocates anything.
 """
 
 import math
+import os
 import tomllib
 
 from .errors import ParameterError
@@ -28,16 +33,41 @@ DEFAULTS = {"shape": "dumbbell", "aspect": 1.0, "n": 216, "area_fraction": 0.5,
             "sample_every": 0.1, "seed": 1, "out": None, "target_error": None}
 SCENE_KEYS = ("shape", "aspect", "n", "area_fraction", "restitution", "shear_rate")
 SHAPES = ("dumbbell", "disk")
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+# Memory of a run (peak resident set on Linux, granflow 0.1.0, numba 0.68, over the
+# resident set after import): initial_state + Simulation grew by 0.49-0.52 KB per body
+# (disks 1e4 ... 1e6 and dumbbells 3e5 at area fraction 0.5, cell lists included); a
+# run of 1e5 or 1e6 disks added 0.08-0.14 KB per body (one sample interval's collision
+# log) and 8-30 KB per sample over 20 ... 300 samples, small systems 3-8 KB per sample
+# (216 dumbbells, 1e3 and 1e4 disks); loading the cached loops took 50-60 MB,
+# compiling them 200-300 MB more. The cell lists, ncells x (capacity + 1) int64, are
+# counted on their own as well, since at low area fractions they dominate.
+MEMORY_BASE = 350e6        # bytes: the compiled loops, loaded or being compiled
+MEMORY_PER_BODY = 600.0    # bytes per body
+MEMORY_PER_SAMPLE = 8e3    # bytes per sample, plus MEMORY_PER_SAMPLE_BODY per body
+MEMORY_PER_SAMPLE_BODY = 0.25
+MAX_BODIES = 10 ** 12      # refused before any estimate (it would be 600 TB)
 
 
 def read_toml(path):
     """The keys of a scene TOML file (ParameterError for unreadable files or unknown
     keys; values are checked by ``merged``)."""
+    if os.path.isdir(path):
+        raise ParameterError(f"{path} is a folder, not a scene TOML file")
     try:
         with open(path, "rb") as f:
+            if f.read(len(HDF5_SIGNATURE)) == HDF5_SIGNATURE:
+                raise ParameterError(
+                    f"{path} is an HDF5 run file, not a scene TOML file: continue its run "
+                    f"with granflow run --resume --out {path}, or read it with granflow "
+                    f"summary {path}")
+            f.seek(0)
             data = tomllib.load(f)
     except FileNotFoundError:
         raise ParameterError(f"{path}: no such file") from None
+    except UnicodeDecodeError:
+        raise ParameterError(f"{path} is not a scene TOML file (not UTF-8 text)") from None
     except (OSError, tomllib.TOMLDecodeError) as exc:
         raise ParameterError(f"{path} is not a readable TOML file ({exc})") from None
     unknown = sorted(set(data) - set(DEFAULTS))
@@ -98,6 +128,20 @@ def merged(*layers):
         cfg[key] = _number(key, cfg[key])
     for key in ("n", "seed"):
         cfg[key] = _number(key, cfg[key], int)
+    if not 0.0 < cfg["area_fraction"] < 1.0:
+        raise ParameterError(f"area_fraction must be in (0, 1), got "
+                             f"{cfg['area_fraction']!r}")
+    if not 2 <= cfg["n"] <= MAX_BODIES:
+        raise ParameterError(f"n must be an integer from 2 to {MAX_BODIES:.0e} (a body "
+                             f"takes about {MEMORY_PER_BODY:g} bytes), got {cfg['n']}")
+    if cfg["seed"] < 0:
+        raise ParameterError(f"seed must be an integer >= 0, got {cfg['seed']}")
+    if cfg["shape"] == "disk" and any(layer.get("aspect") is not None for layer in layers):
+        raise ParameterError("aspect (L/D) applies only to dumbbells, not to shape disk: "
+                             "leave it out (a dumbbell of aspect 0 is a disk)")
+    out = cfg["out"]
+    if out is not None and (not isinstance(out, str | os.PathLike) or not os.fspath(out)):
+        raise ParameterError(f"out must be a file name, got {out!r}")
     if cfg["equilibrate"] != "auto":
         try:
             cfg["equilibrate"] = _number("equilibrate", cfg["equilibrate"])
@@ -139,3 +183,72 @@ def scene_mismatch(cfg, given, scene, n, area_fraction):
                                                     rel_tol=1e-9):
         return f"its area fraction is {area_fraction:.6g}, not {cfg['area_fraction']:.6g}"
     return None
+
+
+def _g(x):
+    return f"{float(x):.6g}"
+
+
+def _component(d):
+    """A component's to_dict() as 'Type(key value, ...)' (numbers %g)."""
+    params = [f"{k} {_g(v) if isinstance(v, int | float) else v}"
+              for k, v in d.items() if k != "type"]
+    return f"{d.get('type')}({', '.join(params)})" if params else str(d.get("type"))
+
+
+def _shape_text(shape, n):
+    from .shapes import Disk, FusedDisks
+
+    if isinstance(shape, Disk):
+        size = "" if shape.diameter == 1.0 else f" of diameter {_g(shape.diameter)}"
+        return f"{n} disks{size}"
+    if isinstance(shape, FusedDisks) and math.isfinite(shape.aspect):
+        return f"{n} dumbbells L/D {_g(shape.aspect)}"
+    return f"{n} bodies {_component(shape.to_dict())}"
+
+
+def _rule_text(d):
+    """A rule's to_dict() in words."""
+    if d.get("type") == "NormalRestitution":
+        return f"e {_g(d['e'])}"
+    if d.get("type") == "TCModel" and isinstance(d.get("rule"), dict):
+        return (f"{_rule_text(d['rule'])} with the TC model (contact time "
+                f"{_g(d['contact_time'])})")
+    return f"rule {_component(d)}"
+
+
+def _boundary_text(boundary):
+    d = boundary.to_dict()
+    if d.get("type") == "LeesEdwards":
+        return f"Lees-Edwards shear rate {_g(d['shear_rate'])}"
+    if d.get("type") == "Periodic":
+        return "periodic box without shear"
+    return f"boundary {_component(d)}"
+
+
+def describe(scene, n, area_fraction, seed=None):
+    """One readable line for a scene, e.g. "216 dumbbells L/D 1, area fraction 0.5,
+    e 0.8, Lees-Edwards shear rate 1, seed 1" (numbers %g; seed left out if None)."""
+    parts = [_shape_text(scene.shape, n), f"area fraction {_g(area_fraction)}",
+             _rule_text(scene.rule.to_dict()), _boundary_text(scene.boundary)]
+    if seed is not None:
+        parts.append(f"seed {seed}")
+    return ", ".join(parts)
+
+
+def memory_needed(scene, n, area_fraction, strain, sample_every):
+    """Estimated peak bytes of a new run of ``n`` bodies of ``scene`` at
+    ``area_fraction`` measuring ``strain`` every ``sample_every`` (see MEMORY_*); inf
+    for a run with no finite number of samples. Raises ParameterError for a box the
+    engines cannot run (too few bodies for their size)."""
+    from .integrators.event_driven import cell_capacity, cell_geometry
+
+    side = math.sqrt(n * scene.shape.area / area_fraction)
+    geo = cell_geometry(scene.shape, scene.boundary, (side, side))
+    cells = float(geo[2]) * float(geo[3])
+    capacity = min(cell_capacity(scene.shape, geo), n)
+    samples = strain / sample_every
+    if not math.isfinite(cells * samples):
+        return math.inf
+    return (MEMORY_BASE + MEMORY_PER_BODY * n + 8.0 * (capacity + 1) * cells
+            + samples * (MEMORY_PER_SAMPLE + MEMORY_PER_SAMPLE_BODY * n))

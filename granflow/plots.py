@@ -2,49 +2,102 @@
 
 ``snapshot``: the bodies of the last checkpoint drawn to scale (every disk of every
 body), with the parts of their periodic / Lees-Edwards images that fall inside the
-box, coloured by orientation (angle mod pi), as figure 2 of the paper.
+box, coloured by orientation (angle mod 180 degrees) for shapes that rotate, as
+figure 2 of the paper.
 
-``profiles``: figure 3 of the paper - across the channel, y* = y / l_y in the slabs of
-``Profiles``: v_x* = v_x / (shear_rate l_y) (with the expected linear profile
-y* - 1/2: the mean flow is zero at mid-height here), phi* = phi / phi_bar,
-omega* = omega / omega_bar and sigma* = sigma / sigma_bar for sigma_xx, sigma_yy
-(pressure-tensor components) and sigma_xy (the shear stress), bars the box averages of
-the run's results; error bars one standard error.
+``profiles``: figure 3 of the paper, one panel per quantity across the channel
+(y / l_y, the slabs of ``Profiles``): area fraction; v_x with the imposed shear
+profile shear_rate (y - l_y / 2); omega (bodies that rotate) with the fluid's
+-shear_rate / 2; the temperatures T_x, T_y, T_w and T; the normal stresses P_xx, P_yy
+(pressure-tensor components, positive in compression) and p; the shear stress
+-(P_xy + P_yx) / 2. Dashed: the box average over the slabs. Error bars: one standard
+error.
+
+Both figures name the scene (``config.describe``: shape, N, area fraction, e,
+boundary) and the strain in their title. Units on the axes: D the disk diameter, m
+the body mass, tau = 1 / shear rate (the run's time unit without shear); stresses are
+2D (force per length), m / tau^2. Each function returns the matplotlib Figure (no
+pyplot state is kept) and writes it to ``out`` if given.
 """
 
+import itertools
 import math
+import os
 
 import numpy as np
 
 from .errors import GranflowError
 
+TEMPERATURE = "m D$^2$/$\\tau^2$"
+STRESS = "m/$\\tau^2$"
 
-def _pyplot():
+
+def _matplotlib():
     try:
         import matplotlib
     except ImportError:
         raise GranflowError("plots need matplotlib: pip install 'granflow[plot]'") from None
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
-    return plt
+    return Figure
 
 
-def snapshot(path, out):
-    """Draw the stored state of the run file ``path`` into the image file ``out``."""
+def formats():
+    """The image formats (file suffixes) matplotlib can write here."""
+    figure = _matplotlib()
+    return sorted(figure().canvas.get_supported_filetypes())
+
+
+def check_output(out):
+    """GranflowError unless the suffix of ``out`` is an image format matplotlib writes."""
+    suffix = os.path.splitext(out)[1].lstrip(".").lower()
+    known = formats()
+    if suffix not in known:
+        what = f"format {suffix!r}" if suffix else "no suffix"
+        raise GranflowError(f"cannot write {out}: {what} is not an image format "
+                            f"matplotlib writes; use one of {', '.join(known)}")
+
+
+def _save(fig, out):
+    if out is not None:
+        try:
+            fig.savefig(out, dpi=150, bbox_inches="tight")
+        except OSError as exc:
+            raise GranflowError(f"cannot write {out}: {exc.strerror or exc}") from None
+    return fig
+
+
+def _scene_title(scene, state):
+    from .config import describe
+
+    phi = state.n * scene.shape.area / float(np.prod(state.box))
+    return describe(scene, state.n, phi)
+
+
+def _clock(scene):
+    """("strain" or "time", factor from time to it)."""
+    rate = scene.boundary.shear_rate
+    return ("strain", abs(rate)) if rate != 0.0 else ("time", 1.0)
+
+
+def snapshot(path, out=None):
+    """The stored state of the run file ``path``, drawn to scale (a Figure)."""
+    from .io import load
     from .io.read import stored_state
 
-    plt = _pyplot()
+    figure = _matplotlib()
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle, Rectangle
 
     scene, state = stored_state(path)
+    info = load(path).info
     lx, ly = (float(v) for v in state.box)
     offsets, diameters = scene.shape.disks()
     c, s = np.cos(state.angles), np.sin(state.angles)
     centres = [state.positions + np.column_stack([c * ox - s * oy, s * ox + c * oy])
                for ox, oy in offsets]
-    colour = np.mod(state.angles, math.pi) / math.pi
+    degrees = np.degrees(np.mod(state.angles, math.pi))
     reach = float(np.max(diameters))
     sheared = scene.boundary.shear_rate != 0.0
     patches, values = [], []
@@ -58,31 +111,41 @@ def snapshot(path, out):
                           & (y < ly + reach))
                 for k in np.flatnonzero(inside):
                     patches.append(Circle((x[k], y[k]), 0.5 * d))
-                    values.append(colour[k])
-    fig, ax = plt.subplots(figsize=(6, 6 * ly / lx))
-    coll = PatchCollection(patches, cmap="twilight", edgecolor="k", linewidth=0.3)
-    coll.set_array(np.array(values))
-    coll.set_clim(0.0, 1.0)
+                    values.append(degrees[k])
+    fig = figure(figsize=(6.4, 6.4 * ly / lx + 0.6))
+    ax = fig.add_subplot()
+    rotating = type(scene.shape).rotating
+    if rotating:
+        coll = PatchCollection(patches, cmap="twilight", edgecolor="k", linewidth=0.3)
+        coll.set_array(np.array(values))
+        coll.set_clim(0.0, 180.0)
+    else:
+        coll = PatchCollection(patches, facecolor="#9ecae1", edgecolor="k", linewidth=0.3)
     ax.add_collection(coll)
     coll.set_clip_path(Rectangle((0, 0), lx, ly, transform=ax.transData))
     ax.add_patch(Rectangle((0, 0), lx, ly, fill=False, edgecolor="k", linewidth=1.0))
     ax.set_xlim(0, lx)
     ax.set_ylim(0, ly)
     ax.set_aspect("equal")
-    ax.set_xlabel("x / D")
-    ax.set_ylabel("y / D")
-    ax.set_title(f"N = {state.n}, t = {state.time:.4g}")
-    fig.colorbar(coll, ax=ax, fraction=0.046, label="orientation (angle mod pi) / pi")
-    fig.savefig(out, dpi=150, bbox_inches="tight")
-    plt.close(fig)
+    ax.set_xlabel("x (D)")
+    ax.set_ylabel("y (D)")
+    word, factor = _clock(scene)
+    ax.set_title(f"{_scene_title(scene, state)}\nat {word} {state.time * factor:.4g} "
+                 f"(equilibration {info.get('equilibrate_strain', 0):.4g}, measured "
+                 f"{info.get('strain', 0):.4g})", fontsize=9)
+    if rotating:
+        bar = fig.colorbar(coll, ax=ax, fraction=0.046, ticks=[0, 45, 90, 135, 180])
+        bar.set_label("orientation: angle of the body axis to x, mod 180 (degrees)")
+    return _save(fig, out)
 
 
-def profiles(path, out):
-    """Plot the profiles of the run file ``path`` (figure 3) into ``out``."""
+def profiles(path, out=None):
+    """The profiles of the run file ``path`` across the channel (figure 3), one panel
+    per quantity (a Figure)."""
     from .io import load
     from .io.read import stored_state
 
-    plt = _pyplot()
+    figure = _matplotlib()
     results = load(path)
     prof = results.profiles
     if not prof:
@@ -90,32 +153,79 @@ def profiles(path, out):
                             "run measured no Profiles observable)")
     scene, state = stored_state(path)
     ly = float(state.box[1])
-    gamma = scene.boundary.shear_rate or 1.0
+    gamma = scene.boundary.shear_rate
     y = np.asarray(prof["y"].value) / ly
+    markers = itertools.cycle("os^Dv")
 
-    def mean_of(name, key):
-        if name in results:
-            return float(results[name].value)
-        return float(np.mean(prof[key].value))
-
-    phi_bar = float(np.mean(prof["area_fraction"].value))
-    series = [
-        ("v_x", r"$v_x^* = v_x/(\dot\gamma l_y)$", "o", gamma * ly),
-        ("area_fraction", r"$\phi^* = \phi/\bar\phi$", "^", phi_bar),
-        ("omega", r"$\omega^* = \omega/\bar\omega$", "v", mean_of("omega_mean", "omega")),
-        ("P_xx", r"$\sigma_{xx}^*$", "<", mean_of("sxx", "P_xx")),
-        ("P_yy", r"$\sigma_{yy}^*$", ">", mean_of("syy", "P_yy")),
-        ("shear_stress", r"$\sigma_{xy}^*$", "D", mean_of("shear_stress", "shear_stress")),
-    ]
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for key, label, marker, scale in series:
+    def series(ax, key, label=None):
         est = prof[key]
-        ax.errorbar(y, np.asarray(est.value) / scale, yerr=np.asarray(est.error) / abs(scale),
-                    marker=marker, linestyle="none", capsize=2, label=label)
-    ax.plot([0, 1], [-0.5, 0.5], "k--", linewidth=0.8, label=r"$y^* - 1/2$")
-    ax.set_xlabel(r"$y^* = y / l_y$")
-    ax.set_xlim(0, 1)
-    ax.legend(fontsize=8, ncol=2)
-    ax.set_title(f"profiles in {len(y)} slabs, strain {results.info.get('strain', 0):g}")
-    fig.savefig(out, dpi=150, bbox_inches="tight")
-    plt.close(fig)
+        value = np.asarray(est.value, dtype=float)
+        ax.errorbar(y, value, yerr=np.asarray(est.error, dtype=float), marker=next(markers),
+                    markersize=4, linestyle="none", capsize=2, label=label)
+        return value
+
+    def average(ax, value, label="box average"):
+        ax.axhline(float(np.mean(value)), color="0.4", linestyle="--", linewidth=0.8,
+                   label=label)
+
+    def line(ax, values, label):
+        ax.plot([0, 1], values, "k:", linewidth=1.0, label=label)
+
+    panels = []
+
+    def area_fraction(ax):
+        average(ax, series(ax, "area_fraction"))
+        ax.set_ylabel(r"area fraction $\phi$ (dimensionless)")
+    panels.append(area_fraction)
+
+    def velocity(ax):
+        series(ax, "v_x")
+        line(ax, [-0.5 * gamma * ly, 0.5 * gamma * ly],
+             r"imposed $\dot\gamma\,(y - l_y/2)$")
+        ax.set_ylabel(r"$v_x$ (D/$\tau$)")
+    panels.append(velocity)
+
+    if "omega" in prof:
+        def spin(ax):
+            average(ax, series(ax, "omega"))
+            if gamma:
+                line(ax, [-0.5 * gamma] * 2, r"fluid $-\dot\gamma/2$")
+            ax.set_ylabel(r"angular velocity $\omega$ (rad/$\tau$)")
+        panels.append(spin)
+
+    def temperatures(ax):
+        for key, label in (("T_x", "$T_x$"), ("T_y", "$T_y$"), ("T_w", r"$T_\omega$"),
+                           ("T", "$T$")):
+            if key in prof:
+                series(ax, key, label)
+        ax.set_ylabel(f"temperature ({TEMPERATURE})")
+    panels.append(temperatures)
+
+    def normal_stress(ax):
+        for key, label in (("P_xx", r"$\sigma_{xx}$"), ("P_yy", r"$\sigma_{yy}$"),
+                           ("p", "$p$")):
+            if key in prof:
+                series(ax, key, label)
+        ax.set_ylabel(f"normal stress ({STRESS})")
+    panels.append(normal_stress)
+
+    def shear_stress(ax):
+        average(ax, series(ax, "shear_stress"))
+        ax.set_ylabel(rf"shear stress $\sigma_{{xy}}$ ({STRESS})")
+    panels.append(shear_stress)
+
+    fig = figure(figsize=(11, 6.6), layout="constrained")
+    axes = fig.subplots(2, 3).ravel()
+    for ax, draw in zip(axes, panels):
+        draw(ax)
+        ax.set_xlim(0, 1)
+        ax.set_xlabel(f"$y / l_y$  ($l_y$ = {ly:.4g} D)")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    for ax in axes[len(panels):]:
+        ax.remove()
+    word, _ = _clock(scene)
+    fig.suptitle(f"{_scene_title(scene, state)}\nprofiles in {len(y)} slabs across y, "
+                 f"measured over {word} {results.info.get('strain', 0):g}; error bars one "
+                 "standard error", fontsize=10)
+    return _save(fig, out)

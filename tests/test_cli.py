@@ -1,12 +1,17 @@
-"""The ``granflow`` command line: run, summary, snapshot, profiles and bad input."""
+"""The ``granflow`` command line: run, summary, snapshot, profiles and bad input (more
+of it in test_cli_errors.py)."""
 
 import json
 import os
+import shutil
+import subprocess
+import sys
 
+import h5py
 import pytest
 
 import granflow as gf
-from granflow import config
+from granflow import cli, config, plots
 from granflow.cli import main
 
 SMALL = ["--n", "32", "--area-fraction", "0.4", "--strain", "2", "--equilibrate", "1",
@@ -29,7 +34,8 @@ def test_run_prints_the_promised_lines_and_the_summary(run_file, capsys):
     assert main(["run", *SMALL, "--out", path]) == 0
     out = capsys.readouterr().out
     for text in ("collisions:", "collisions per second:",
-                 "mean translational kinetic energy per body",
+                 "mean translational kinetic energy per body (lab frame, so it includes "
+                 "the mean shear flow; T is the fluctuation part)",
                  "mean rotational kinetic energy per body", "energy_balance", "wrote"):
         assert text in out
 
@@ -115,3 +121,137 @@ def test_bad_files_and_keys_exit_2(run_file, tmp_path, capsys):
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert message in err and err.count("\n") == 1
+
+
+TINY_DISKS = ["--shape", "disk", "--n", "30", "--strain", "0.5", "--equilibrate", "0.2",
+              "--area-fraction", "0.3", "--no-progress"]
+
+
+@pytest.fixture(scope="module")
+def disk_file(tmp_path_factory):
+    path = str(tmp_path_factory.mktemp("cli") / "disks.h5")
+    assert main(["run", *TINY_DISKS, "--out", path]) == 0
+    return path
+
+
+def test_help_is_plain_text_and_run_help_gives_every_default(capsys):
+    for argv in (["--help"], ["run", "--help"], ["summary", "--help"],
+                 ["snapshot", "--help"], ["profiles", "--help"]):
+        assert main(argv) == 0
+        out = capsys.readouterr().out
+        assert "``" not in out and ":class:" not in out and "**" not in out, argv
+    main(["run", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for default in ("(default dumbbell)", "(default 1)", "(default 216)", "(default 0.5)",
+                    "(default 0.8)", "(default 20)", "(default auto)", "(default 0.1)",
+                    "(default: none, nothing is written)", "(default: none)"):
+        assert default in text, default
+    assert text.count("(default") == len(config.DEFAULTS)
+
+
+def test_the_scene_line_is_readable_and_printed_before_the_run(monkeypatch, capsys):
+    def interrupted(self, *args, **kwargs):
+        print("the run starts")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gf.Simulation, "run", interrupted)
+    assert main(["run", *TINY_DISKS, "--restitution", "0.37499999999999994"]) == 130
+    lines = capsys.readouterr().out.splitlines()
+    assert lines == ["scene: 30 disks, area fraction 0.3, e 0.375, Lees-Edwards shear "
+                     "rate 1, seed 1", "the run starts"]
+
+
+def test_describe_names_shape_rule_boundary_and_seed():
+    cfg = config.merged({})
+    assert config.describe(config.build_scene(cfg), 216, 0.5, 1) == (
+        "216 dumbbells L/D 1, area fraction 0.5, e 0.8, Lees-Edwards shear rate 1, seed 1")
+    scene = gf.Scene(gf.Disk(), gf.TCModel(gf.NormalRestitution(0.9), contact_time=1e-6),
+                     gf.Periodic())
+    assert config.describe(scene, 100, 0.7) == (
+        "100 disks, area fraction 0.7, e 0.9 with the TC model (contact time 1e-06), "
+        "periodic box without shear")
+
+
+@pytest.mark.parametrize("cached, progress, shown", [
+    (False, True, True), (None, True, True), (True, True, False), (False, False, False)])
+def test_a_cold_start_says_that_it_compiles(cached, progress, shown, monkeypatch,
+                                            capsys):
+    def stop(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "loops_cached", lambda scene, n, melt: cached)
+    monkeypatch.setattr(gf, "initial_state", stop)
+    argv = ["run", *(a for a in TINY_DISKS if progress is False or a != "--no-progress")]
+    assert main(argv) == 130
+    err = capsys.readouterr().err
+    assert ("about 10-30 s, once per machine; cached in" in err) is shown
+    assert ("compiling the event loop" in err) is (shown and cached is False)
+
+
+def test_loops_cached_tells_an_empty_cache_from_a_warm_one(disk_file, tmp_path):
+    scene = config.build_scene(config.merged({"shape": "disk"}))
+    assert cli.loops_cached(scene, 30, melt=True) is True
+    probe = ("from granflow import cli, config\n"
+             "scene = config.build_scene(config.merged({'shape': 'disk'}))\n"
+             "print(cli.loops_cached(scene, 30, melt=True))\n")
+    env = {**os.environ, "GRANFLOW_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True,
+                         text=True, check=True, timeout=300).stdout
+    assert out == "False\n"
+
+
+def test_summary_shows_the_scene_and_status(disk_file, capsys):
+    assert main(["summary", disk_file]) == 0
+    out = capsys.readouterr().out
+    assert ("scene: 30 disks, area fraction 0.3, e 0.8, Lees-Edwards shear rate 1"
+            in out)
+    assert "measured strain: 0.5 of 0.5, after equilibrating for strain 0.2" in out
+    assert "status: finished (stopped by strain)" in out
+    assert "result" in out and "T " in out
+    assert main(["summary", disk_file, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["scene"] == {"shape": gf.Disk().to_dict(),
+                             "rule": gf.NormalRestitution(0.8).to_dict(),
+                             "boundary": gf.LeesEdwards(1.0).to_dict()}
+    assert data["n"] == 30 and data["area_fraction"] == pytest.approx(0.3)
+    assert data["status"] == "finished" and "seed" in data
+    assert data["T_err"] > 0 and data["strain"] == 0.5      # the keys it had before
+
+
+def test_summary_tells_an_interrupted_run(disk_file, tmp_path, capsys):
+    for phase, says in (("measure", "status: interrupted at measured strain 0.3 of 0.5 "
+                                    "(continue with granflow run --resume --out {})"),
+                        ("equilibrate", "status: interrupted while equilibrating, at "
+                                        "strain 0.2 (continue with granflow run --resume "
+                                        "--out {})")):
+        path = str(tmp_path / f"{phase}.h5")
+        shutil.copy(disk_file, path)
+        with h5py.File(path, "r+") as f:        # as a run killed at that point left it
+            info = json.loads(f.attrs["info"])
+            info.update(phase=phase, strain=0.3)
+            f.attrs["info"] = json.dumps(info)
+            f.attrs["phase"] = phase
+        assert main(["summary", path]) == 0
+        assert says.format(path) in capsys.readouterr().out
+        assert main(["summary", path, "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["status"] == "interrupted"
+
+
+def test_figures_label_every_axis_with_units_and_name_the_scene(run_file, disk_file):
+    fig = plots.snapshot(run_file)
+    ax, bar = fig.axes
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("x (D)", "y (D)")
+    assert "degrees" in bar.get_ylabel()
+    title = ax.get_title()
+    assert ("32 dumbbells L/D 1, area fraction 0.4, e 0.8, Lees-Edwards shear rate 1"
+            in title)
+    assert "strain 3" in title and "measured 2" in title
+    assert len(plots.snapshot(disk_file).axes) == 1     # disks: one colour, no colour bar
+    for path, panels in ((run_file, 6), (disk_file, 5)):  # disks have no omega profile
+        fig = plots.profiles(path)
+        assert len(fig.axes) == panels
+        for ax in fig.axes:
+            assert "l_y" in ax.get_xlabel() and " D)" in ax.get_xlabel()
+            assert ax.get_ylabel().endswith(")"), ax.get_ylabel()   # its units
+        title = fig.get_suptitle()
+        assert "area fraction" in title and "e 0.8" in title and "strain" in title
