@@ -276,8 +276,7 @@ def _run(args):
     print(f"start-up (initial state + compiled loop): {start - t0:.2f} s")
     print(f"equilibration: {_equilibration(info)}")
     print(f"measured strain {info['strain']:g} in {info['samples']} samples, stopped by "
-          f"{info['stopped_by']}" + ("" if info.get("target_met") is None else
-                                     f" (target error met: {info['target_met']})"))
+          f"{info['stopped_by']}" + _target(info))
     print(f"collisions: {info['collisions']}")
     print(f"collisions per second: {sim.counters['collisions'] / max(wall, 1e-9):.4g} "
           f"(all collisions of this session, wall {wall:.2f} s with sampling)")
@@ -297,9 +296,20 @@ def _equilibration(info):
         return f"fixed, strain {info['equilibrate_strain']:g}"
     if info["steady"]:
         return (f"auto, steady state detected after strain {info['equilibrate_strain']:g} "
-                f"(MSER: steady from strain {info['steady_from']:g})")
-    return (f"auto, NO steady state detected within strain {info['equilibrate_strain']:g} "
-            "(the cap); measured anyway")
+                f"(MSER: steady from strain {info['steady_from']:g}; no drift after it)")
+    note = info.get("steady_note") or "no steady state found"
+    return f"auto, NO steady state: {note}; measured anyway (results drift)"
+
+
+def _target(info):
+    """The target-error part of the 'stopped by' line: met, or which target is not and
+    why."""
+    if info.get("target_met") is None:
+        return ""
+    if info["target_met"]:
+        return " (every target error met)"
+    unmet = info.get("target_unmet") or {}
+    return " (target error not met: " + "; ".join(f"{k}: {v}" for k, v in unmet.items()) + ")"
 
 
 def _json_safe(value):

@@ -255,3 +255,16 @@ def test_figures_label_every_axis_with_units_and_name_the_scene(run_file, disk_f
             assert ax.get_ylabel().endswith(")"), ax.get_ylabel()   # its units
         title = fig.get_suptitle()
         assert "area fraction" in title and "e 0.8" in title and "strain" in title
+
+
+def test_the_run_says_why_it_is_not_steady_and_which_target_is_unmet(capsys):
+    argv = ["run", "--shape", "disk", "--n", "40", "--area-fraction", "0.3",
+            "--strain", "2", "--no-progress"]
+    assert main([*argv, "--restitution", "1"]) == 0
+    captured = capsys.readouterr()
+    assert "granflow: warning: no steady state exists" in captured.err
+    assert "NO steady state: no steady state exists: an elastic rule under shear" in \
+        captured.out
+    assert main([*argv, "--restitution", "0.7", "--target-error", "T=1e-9"]) == 0
+    out = capsys.readouterr().out
+    assert "stopped by strain (target error not met: T: " in out
