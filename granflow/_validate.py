@@ -2,6 +2,8 @@
 
 import math
 
+import numpy as np
+
 from .errors import ParameterError
 
 
@@ -30,3 +32,10 @@ def non_negative(name, value, hint=""):
     if x < 0.0:
         raise ParameterError(f"{name} must be >= 0, got {value!r}. {hint}".strip())
     return x
+
+
+def non_negative_integer(name, value, hint=""):
+    """int(value) if it is an integer >= 0, else ParameterError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise ParameterError(f"{name} must be an integer >= 0, got {value!r}{hint}")
+    return int(value)

@@ -265,7 +265,7 @@ def _run(args):
         for record in (False, True):      # loads (or compiles) both loops
             sim.advance(0.0, record=record)
         start = time.perf_counter()
-        sim.run(strain=cfg["strain"], equilibrate=cfg["equilibrate"],
+        sim.run(strain=cfg["strain"], equilibrate=cfg["equilibrate"], seed=cfg["seed"],
                 sample_every=cfg["sample_every"], out=cfg["out"],
                 target_error=cfg["target_error"], progress=progress)
     wall = time.perf_counter() - start

@@ -106,10 +106,12 @@ def initial_state(scene, n, area_fraction, seed=None, melt=None):
     cell_geometry(shape, scene.boundary, (side, side))  # refuses a box the engines cannot run
     lattice = _lattice(shape, int(n), side)
     if lattice is None:
+        reach = ("disks reach about 0.85 here" if not shape.oriented else
+                 "aligned dumbbells with L/D = 1 reach about 0.75 here")
         raise ParameterError(
             f"cannot place {n} bodies at area fraction {phi:.4g}: no aligned lattice in "
-            "a square box fits them without overlap. Lower area_fraction (aligned "
-            "dumbbells with L/D = 1 reach about 0.75 here) or build the State yourself.")
+            f"a square box fits them without overlap. Lower area_fraction ({reach}) or "
+            "build the State yourself.")
     px, py, offset, ncol, nrow = lattice
     rng = np.random.default_rng(seed)
     sites = np.sort(rng.choice(ncol * nrow, size=n, replace=False))

@@ -102,7 +102,8 @@ def rebuild(kind, data, builtin):
             f"unknown {kind} type {name!r}: the built-in ones are {sorted(builtin)}. A "
             "plugin's types are known once its module is imported (it calls "
             "granflow.register) or, installed, through an entry point in the group "
-            f"{ENTRY_POINT_GROUP!r}"
+            f"{ENTRY_POINT_GROUP!r}; on the command line `granflow --plugin MODULE` "
+            "imports it"
             + (f"; these entry points failed to load: {'; '.join(failed)}" if failed
                else ""))
     from_dict = getattr(cls, "from_dict", None)

@@ -225,7 +225,8 @@ class Results(Mapping):
                          f"{self.units.get(name, '1')}{flag}")
         lines.append("")
         for key, value in self.info.items():
-            lines.append(f"{key:<22} {value}")
+            text = f"{value:.6g}" if isinstance(value, float) else value
+            lines.append(f"{key:<22} {text}")
         return "\n".join(lines)
 
     def simulation(self):

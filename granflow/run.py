@@ -68,13 +68,15 @@ def _target(target_error):
 class RunSettings:
     """What a run measures: ``strain`` (measured, after equilibration; the maximum
     with a target), ``equilibrate`` ("auto" or a strain), ``sample_every`` (strain),
-    ``target_error`` (name -> error), ``checkpoint_every`` (wall-clock seconds)."""
+    ``target_error`` (name -> error), ``checkpoint_every`` (wall-clock seconds),
+    ``seed`` (of the initial state, if the caller says: recorded, not used)."""
 
     strain: float
     equilibrate: object = "auto"
     sample_every: float = 0.1
     target_error: dict = attrs.field(factory=dict)
     checkpoint_every: float = CHECKPOINT_EVERY
+    seed: object = None
 
     @classmethod
     def checked(cls, strain, equilibrate, sample_every, target_error, checkpoint_every):
@@ -442,6 +444,9 @@ def default_observables(scene=None):
 
 def check_new_file(out):
     """ParameterError if ``out`` exists (a run never overwrites another run's file)."""
+    if out is not None and os.path.isdir(out):
+        raise ParameterError(f"{os.fspath(out)} is a folder: give a file name for the run "
+                             "file (for example a path ending in .h5)")
     if out is not None and os.path.exists(out):
         raise ParameterError(f"{os.fspath(out)} exists: continue that run with "
                              "granflow.load(path).simulation().run() (or "

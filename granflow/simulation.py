@@ -1,5 +1,6 @@
 """``Simulation``: a scene, a state and an integrator, advanced in time and run."""
 
+from ._validate import non_negative_integer
 from .errors import GranflowError, ParameterError
 from .integrators import EventDriven, Integrator
 from .scene import Scene
@@ -85,7 +86,8 @@ class Simulation:
         return self.engine.advance(duration, record=record)
 
     def run(self, strain=None, equilibrate=None, sample_every=None, out=None,
-            target_error=None, progress=True, observables=None, checkpoint_every=None):
+            target_error=None, progress=True, observables=None, checkpoint_every=None,
+            seed=None):
         """Equilibrate, then measure the observables over ``strain``; returns (and
         keeps as ``self.results``) the ``Results``.
 
@@ -97,7 +99,9 @@ class Simulation:
         seconds, default 30, and at the end; an existing file is never overwritten).
         target_error: result name -> standard error to stop at (relative for results
         with units such as T, absolute for dimensionless ones such as S). progress: a
-        status line on stderr if it is a terminal. observables: default those of the
+        status line on stderr if it is a terminal. seed: the seed the initial state was
+        made with, recorded in the run file (``granflow summary`` shows it; nothing
+        else uses it). observables: default those of the
         constructor, else ``granflow.observables.paper(scene)``.
 
         Calling ``run`` again continues the same run (longer ``strain``, another
@@ -115,6 +119,8 @@ class Simulation:
                 strain, "auto" if equilibrate is None else equilibrate,
                 0.1 if sample_every is None else sample_every, target_error,
                 CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
+            if seed is not None:
+                settings.seed = non_negative_integer("seed", seed)
             self._run = Run(self, obs, settings, out=out)
             self.observables = self._run.observables
         else:

@@ -162,3 +162,29 @@ def test_a_custom_observable_is_reachable_by_name_and_can_be_a_target(tmp_path):
         small_disks(0.7, gf.LeesEdwards(1.0)).run(
             strain=1, progress=False, target_error={"abs_vz": 0.1},
             observables=[AbsVy()])
+
+
+def test_messages_fit_the_scene():
+    disks = gf.Scene(gf.Disk(), gf.NormalRestitution(0.8), gf.LeesEdwards(1.0))
+    with pytest.raises(gf.ParameterError, match="disks reach about 0.85") as err:
+        gf.initial_state(disks, n=216, area_fraction=0.9, seed=1)
+    assert "dumbbell" not in str(err.value)
+    sim = gf.Simulation(disks, gf.initial_state(disks, n=40, area_fraction=0.3, seed=1))
+    with pytest.raises(gf.ParameterError, match="is a folder"):
+        sim.run(strain=1, out=".", progress=False)
+    with pytest.raises(gf.ParameterError, match="seed must be an integer >= 0"):
+        sim.run(strain=1, seed=-1, progress=False)
+
+
+def test_the_seed_is_recorded_and_info_is_printed_rounded(tmp_path):
+    disks = gf.Scene(gf.Disk(), gf.NormalRestitution(0.8), gf.LeesEdwards(1.0))
+    sim = gf.Simulation(disks, gf.initial_state(disks, n=40, area_fraction=0.3, seed=7))
+    res = sim.run(strain=1.3, equilibrate=0.7, seed=7, progress=False, out=tmp_path / "r.h5")
+    import h5py
+    with h5py.File(tmp_path / "r.h5") as f:
+        assert int(f.attrs["seed"]) == 7
+    line = [x for x in res.table().splitlines() if x.startswith("time ")][0]
+    assert line.split()[1] == f"{res.info['time']:.6g}"
+    assert gf.load(tmp_path / "r.h5").simulation().run(strain=1.5, progress=False)
+    with h5py.File(tmp_path / "r.h5") as f:
+        assert int(f.attrs["seed"]) == 7                  # kept when the run continues

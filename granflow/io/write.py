@@ -49,6 +49,8 @@ def write_run(path, run, results=None):
         a["info"] = dumps(run.info() if results is None else dict(results.info))
         a["phase"] = run.progress.phase
         a["n_bodies"] = state.n
+        if run.settings.seed is not None:
+            a["seed"] = int(run.settings.seed)
         a["area_fraction"] = state.n * scene.shape.area / float(np.prod(state.box))
         a["updated"] = datetime.datetime.now(datetime.timezone.utc).isoformat()
 
