@@ -45,7 +45,6 @@ import math
 import time
 from pathlib import Path
 
-import numpy as np
 
 from .errors import GranflowError, InelasticCollapse
 
@@ -339,12 +338,15 @@ def plot(records, path):
     """Speed (strain per CPU second) against |error| of S, T and p: one colour per
     scene, halving solid, fixed step dashed, hollow markers within 3 sigma of the
     reference, EventDriven a star at the error it reaches in the same strain."""
-    from .plots import _pyplot
+    from .plots import _matplotlib
 
-    plt = _pyplot()
+    figure = _matplotlib()
+    import matplotlib
+
     refs = {r["scene"]: r for r in records if r["section"] == "reference"}
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.6), sharey=True)
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig = figure(figsize=(14, 4.6))
+    axes = fig.subplots(1, 3, sharey=True)
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, (ax, name) in enumerate(zip(axes, ("S", "T", "p"))):
         for c, (scene, ref) in enumerate(refs.items()):
             colour = colours[c % len(colours)]
@@ -377,7 +379,6 @@ def plot(records, path):
     fig.legend(loc="lower center", ncol=3, fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.16, 1, 1))
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def write(records, prefix, command):

@@ -8,7 +8,6 @@ regenerate the page's table: ``python tests/test_docs_running.py``.
 """
 
 import pathlib
-import re
 
 import granflow as gf
 from granflow import config
