@@ -3,6 +3,7 @@ the generated part of the markdown file) and its argument errors."""
 
 import json
 import math
+import pathlib
 
 import pytest
 
@@ -91,13 +92,8 @@ def test_a_run_past_its_cpu_budget_stops_at_the_next_piece():
 
 
 def test_the_speed_against_error_figure_is_drawn_from_the_stored_records(tmp_path):
-    import json
-    import pathlib
-
-    from granflow import bench_accuracy
-
     stored = json.loads((pathlib.Path(__file__).parents[1] / "docs" / "accuracy.json")
                         .read_text())
     records = stored["records"] if isinstance(stored, dict) else stored
-    bench_accuracy.plot(records, tmp_path / "acc.png")
+    acc.plot(records, tmp_path / "acc.png")
     assert (tmp_path / "acc.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
