@@ -108,7 +108,8 @@ def test_observables_from_the_constructor_and_bad_settings():
 def test_without_shear_strain_is_time():
     scene, state = dumbbells(n=32, boundary=gf.Periodic())
     sim = gf.Simulation(scene, state)
-    res = sim.run(strain=1.5, equilibrate=0.5, progress=False)
+    with pytest.warns(gf.NoSteadyStateWarning, match="cool towards rest"):
+        res = sim.run(strain=1.5, equilibrate=0.5, progress=False)   # inelastic, unsheared
     assert sim.time == pytest.approx(2.0)
     assert math.isnan(res["energy_balance"].value)           # no shear work to balance
 
