@@ -70,7 +70,9 @@ def _lattice(shape, n, side):
 
 
 def _thermal_velocities(scene, state, rng, temperature=1.0):
-    """Maxwellian velocities and spins at T, zero peculiar momentum, plus the shear flow."""
+    """Maxwellian velocities at T, zero peculiar momentum, plus the shear flow; Maxwellian
+    spins for oriented bodies (``Shape.oriented``), none for the others, whose spin no
+    smooth collision can change."""
     shape, boundary = scene.shape, scene.boundary
     n = state.n
     v = rng.normal(size=(n, 2))
@@ -78,7 +80,7 @@ def _thermal_velocities(scene, state, rng, temperature=1.0):
     v *= math.sqrt(2.0 * n * temperature / (shape.mass * np.sum(v ** 2)))
     v[:, 0] += boundary.streaming_velocity(state.positions[:, 1], state.box)
     state.velocities = v
-    if type(shape).rotating:
+    if shape.oriented:
         w = rng.normal(size=n)
         w *= math.sqrt(n * temperature / (shape.moment_of_inertia * np.sum(w ** 2)))
         state.angular_velocities = w

@@ -188,3 +188,16 @@ def test_the_seed_is_recorded_and_info_is_printed_rounded(tmp_path):
     assert gf.load(tmp_path / "r.h5").simulation().run(strain=1.5, progress=False)
     with h5py.File(tmp_path / "r.h5") as f:
         assert int(f.attrs["seed"]) == 7                  # kept when the run continues
+
+
+def test_bodies_without_orientation_start_without_spin():
+    """dumbbell(0) is a disk that may rotate, but no smooth collision changes its spin:
+    a thermal spin would stay for ever as a meaningless rotational energy."""
+    scene = gf.Scene(gf.FusedDisks.dumbbell(0.0), gf.NormalRestitution(0.8),
+                     gf.LeesEdwards(1.0))
+    state = gf.initial_state(scene, n=40, area_fraction=0.3, seed=1)
+    assert not scene.shape.oriented and np.all(state.angular_velocities == 0.0)
+    oriented = gf.Scene(gf.FusedDisks.dumbbell(0.5), gf.NormalRestitution(0.8),
+                        gf.LeesEdwards(1.0))
+    assert np.std(gf.initial_state(oriented, n=40, area_fraction=0.3,
+                                   seed=1).angular_velocities) > 0.5
