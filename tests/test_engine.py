@@ -38,18 +38,25 @@ def test_sheared_dense_dumbbells_never_overlap():
     assert sim.counters["collisions"] > 10_000
 
 
-def _run_collisions(sim, target, chunk):
-    while sim.counters["collisions"] < target:
+def _run_collisions(sim, target, chunk, max_chunks):
+    """Advance in chunks until ``target`` collisions, at most ``max_chunks`` (an elastic
+    gas collides at a constant rate; one that loses energy collides ever more slowly
+    and would never get there)."""
+    for _ in range(max_chunks):
+        if sim.counters["collisions"] >= target:
+            return
         sim.advance(chunk, record=False)
+    assert sim.counters["collisions"] >= target, \
+        f"{sim.counters['collisions']} collisions after {max_chunks} chunks of {chunk}"
 
 
-def _check_elastic_energy_and_momentum(shape, n, phi, target, chunk):
+def _check_elastic_energy_and_momentum(shape, n, phi, target, chunk, max_chunks):
     scene = _scene(shape)
     state = gf.initial_state(scene, n, phi, seed=7)
     sim = gf.Simulation(scene, state)
     e0 = _energy(scene, sim.state)
     p0 = sim.state.velocities.sum(axis=0) * shape.mass
-    _run_collisions(sim, target, chunk)
+    _run_collisions(sim, target, chunk, max_chunks)
     c = sim.counters["collisions"]
     st = sim.state
     # (b) each elastic collision changes the pair's energy by a few roundings of its
@@ -64,20 +71,24 @@ def _check_elastic_energy_and_momentum(shape, n, phi, target, chunk):
     return c
 
 
+# chunks needed: 25 (disks), 21 (dumbbells L/D = 1), 13 (L/D = 0.5); twice that allowed
+
+
 def test_elastic_disks_conserve_energy_and_momentum_1e6_collisions():
-    c = _check_elastic_energy_and_momentum(gf.Disk(), 100, 0.4, 1_000_000, 200.0)
+    c = _check_elastic_energy_and_momentum(gf.Disk(), 100, 0.4, 1_000_000, 200.0, 50)
     assert c >= 1_000_000
 
 
 @pytest.mark.slow
 def test_elastic_dumbbells_conserve_energy_and_momentum_1e6_collisions():
     c = _check_elastic_energy_and_momentum(gf.FusedDisks.dumbbell(1.0), 100, 0.4,
-                                           1_000_000, 200.0)
+                                           1_000_000, 200.0, 42)
     assert c >= 1_000_000
 
 
 def test_elastic_dumbbells_conserve_energy_short():
-    _check_elastic_energy_and_momentum(gf.FusedDisks.dumbbell(0.5), 64, 0.5, 50_000, 20.0)
+    _check_elastic_energy_and_momentum(gf.FusedDisks.dumbbell(0.5), 64, 0.5, 50_000, 20.0,
+                                       26)
 
 
 def test_lees_edwards_conserves_y_momentum():

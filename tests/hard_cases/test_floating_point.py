@@ -58,6 +58,9 @@ def test_box_six_bounding_radii(boundary):
     while sim.counters["collisions"] < 20_000:
         sim.advance(0.25, record=False)
         assert find_overlaps(sc, sim.state) == []
+        # an elastic gas collides at a constant rate (20000 collisions by t = 29127
+        # periodic, 399 sheared); one losing energy would never get there
+        assert sim.time <= (1_000.0 if boundary.sheared else 60_000.0), sim.counters
     c = sim.counters["collisions"]
     vmax = float(np.abs(sim.state.velocities).max())
     assert abs(sim.state.velocities[:, 1].sum() - py0) <= 4 * c * EPS * vmax
@@ -84,6 +87,8 @@ def test_two_bodies():
         e0 = sum(sim.state.kinetic_energy(sc.shape))
         while sim.counters["collisions"] < 100_000:
             sim.advance(100.0, record=False)
+            # a constant rate (1e5 collisions by t = 237900) unless energy is lost
+            assert sim.time <= 500_000.0, sim.counters
         e1 = sum(sim.state.kinetic_energy(sc.shape))
         print("DE", abs(e1 - e0) / e0, "OV", len(find_overlaps(sc, sim.state)))
     """, timeout=120)
