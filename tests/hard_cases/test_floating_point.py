@@ -55,11 +55,14 @@ def test_box_six_bounding_radii(boundary):
     sim = gf.Simulation(sc, st)
     py0 = sim.state.velocities[:, 1].sum()
     e0 = energy(sc, sim.state)
+    # 20000 collisions take t = 399 sheared but t = 29127 without shear (0.7 collisions
+    # per time unit): chunks of 0.25 and 10, about 1600 and 2900 overlap checks
+    chunk = 0.25 if boundary.sheared else 10.0
     while sim.counters["collisions"] < 20_000:
-        sim.advance(0.25, record=False)
+        sim.advance(chunk, record=False)
         assert find_overlaps(sc, sim.state) == []
-        # an elastic gas collides at a constant rate (20000 collisions by t = 29127
-        # periodic, 399 sheared); one losing energy would never get there
+        # an elastic gas collides at a constant rate; one losing energy would never
+        # get there
         assert sim.time <= (1_000.0 if boundary.sheared else 60_000.0), sim.counters
     c = sim.counters["collisions"]
     vmax = float(np.abs(sim.state.velocities).max())
