@@ -299,6 +299,9 @@ class EventDrivenEngine(CheckpointArrays):
             if status == 0:
                 break
             if status == 2:
+                # the loop stopped at the collapse with every body synchronised there
+                self.time = start + self.fs[L.F_ELAPSED]
+                self.energy_lost += self.fs[L.F_ELOST] - e0
                 self._raise_collapse(start, CollisionLog.concatenate(pieces)
                                      if record else None)
             # log full: continue from where the loop stopped (its clock is F_T)

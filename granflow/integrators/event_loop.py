@@ -832,6 +832,12 @@ def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, sl
                 prefetch_stencil(cell[j], te, pos, cmem, ccnt, geo, band_x0, fs, True)
             queue_update(queue, qoff, ev_t, cr_t, b)
         if collapsed:
+            # the state at the collapse: every body synchronised to its time, which
+            # becomes the new zero (as at t_stop below)
+            rebase(te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
+                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff,
+                   lastc, cand, work)
+            fs[F_T] = 0.0
             return 2
     rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
            fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, cand, work)

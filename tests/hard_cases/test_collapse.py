@@ -34,7 +34,8 @@ def test_dense_cold_e03_collapses_quickly():
     instant. It must raise InelasticCollapse (with plain e = 0.3 it happens at t ~ 135)
     naming the bodies of the diverging burst, with the time, their collision count and
     the TCModel advice, after a bounded number of collisions (2364 here; the bound is
-    20 000 = 100 collisions per body), and every state before it is overlap-free."""
+    20 000 = 100 collisions per body), and every state before it is overlap-free; the
+    state it leaves is the one at the collapse (its time, no overlaps)."""
     out = run_isolated(textwrap.dedent(SCENE) + textwrap.dedent("""
         scene = gf.Scene(gf.FusedDisks.dumbbell(0.5), gf.NormalRestitution(0.3),
                          gf.Periodic())
@@ -42,6 +43,7 @@ def test_dense_cold_e03_collapses_quickly():
         overlaps = []
         try:
             for _ in range(100):
+                start = sim.time
                 sim.advance(10.0)
                 overlaps += find_overlaps(scene, sim.state)
             print(json.dumps({"raised": False}))
@@ -54,7 +56,8 @@ def test_dense_cold_e03_collapses_quickly():
             print(json.dumps({
                 "raised": True, "time": e.time, "particles": list(e.particles),
                 "collisions": e.collisions, "message": str(e), "overlaps": overlaps,
-                "total": sim.counters["collisions"], "start": sim.time,
+                "total": sim.counters["collisions"], "start": start,
+                "after": sim.time, "overlaps_after": find_overlaps(scene, sim.state),
                 "log_end": float(log.time[-1]), "burst": int(burst.sum()),
                 "burst_bodies": sorted(set(log.i[burst].tolist()) | set(log.j[burst].tolist())),
                 "named_pairs": int(np.count_nonzero(np.isin(log.i[burst], e.particles)
@@ -67,6 +70,9 @@ def test_dense_cold_e03_collapses_quickly():
     assert r["overlaps"] == []                     # every state before the collapse
     assert r["start"] < r["time"] <= r["start"] + 10.0 and r["time"] > 100.0
     assert r["log_end"] == pytest.approx(r["time"], abs=1e-9)
+    # the state it leaves is the state at the collapse: its time, no overlaps
+    assert r["after"] == pytest.approx(r["time"], abs=1e-9)
+    assert r["overlaps_after"] == []
     assert r["total"] <= 20_000                   # detected after a bounded count
     assert r["collisions"] > 100                   # more than collapse_count in a row
     # the named bodies (those with 10 or more collisions in a row, and the last pair)
