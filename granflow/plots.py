@@ -193,21 +193,19 @@ def profiles(path, out=None):
             ax.set_ylabel(r"angular velocity $\omega$ (rad/$\tau$)")
         panels.append(spin)
 
-    def temperatures(ax):
-        for key, label in (("T_x", "$T_x$"), ("T_y", "$T_y$"), ("T_w", r"$T_\omega$"),
-                           ("T", "$T$")):
-            if key in prof:
-                series(ax, key, label)
-        ax.set_ylabel(f"temperature ({TEMPERATURE})")
-    panels.append(temperatures)
+    def curves(items, ylabel):
+        """A panel of the profiles ``items`` (key, label) that the run has."""
+        def panel(ax):
+            for key, label in items:
+                if key in prof:
+                    series(ax, key, label)
+            ax.set_ylabel(ylabel)
+        return panel
 
-    def normal_stress(ax):
-        for key, label in (("P_xx", r"$\sigma_{xx}$"), ("P_yy", r"$\sigma_{yy}$"),
-                           ("p", "$p$")):
-            if key in prof:
-                series(ax, key, label)
-        ax.set_ylabel(f"normal stress ({STRESS})")
-    panels.append(normal_stress)
+    panels.append(curves((("T_x", "$T_x$"), ("T_y", "$T_y$"), ("T_w", r"$T_\omega$"),
+                          ("T", "$T$")), f"temperature ({TEMPERATURE})"))
+    panels.append(curves((("P_xx", r"$\sigma_{xx}$"), ("P_yy", r"$\sigma_{yy}$"),
+                          ("p", "$p$")), f"normal stress ({STRESS})"))
 
     def shear_stress(ax):
         average(ax, series(ax, "shear_stress"))
