@@ -4,6 +4,7 @@ results that apply to the scene, and custom observables reachable by name."""
 import math
 import warnings
 
+import h5py
 import numpy as np
 import pytest
 
@@ -180,7 +181,6 @@ def test_the_seed_is_recorded_and_info_is_printed_rounded(tmp_path):
     disks = gf.Scene(gf.Disk(), gf.NormalRestitution(0.8), gf.LeesEdwards(1.0))
     sim = gf.Simulation(disks, gf.initial_state(disks, n=40, area_fraction=0.3, seed=7))
     res = sim.run(strain=1.3, equilibrate=0.7, seed=7, progress=False, out=tmp_path / "r.h5")
-    import h5py
     with h5py.File(tmp_path / "r.h5") as f:
         assert int(f.attrs["seed"]) == 7
     line = [x for x in res.table().splitlines() if x.startswith("time ")][0]

@@ -23,10 +23,6 @@ from .kinematics import check_mean, slab_sums, temperature_series
 PREFIX = "slab_"
 
 
-def _mean(value):
-    return check_mean(value)
-
-
 @attrs.define(eq=False, slots=False)
 class SlabObservable(Observable):
     """``slabs``: equal slabs across y for the local mean velocity; ``mean``: which
@@ -34,7 +30,7 @@ class SlabObservable(Observable):
     "imposed" (``granflow.observables.kinematics``)."""
 
     slabs: int = attrs.field(default=10, converter=int)
-    mean: str = attrs.field(default="run", converter=_mean)
+    mean: str = attrs.field(default="run", converter=check_mean)
 
     powers: ClassVar[int] = 2   # highest power of w and omega whose sums are recorded
 

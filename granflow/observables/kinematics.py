@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 MEANS = ("run", "snapshot", "imposed")
-POWERS = {"x": "wx", "y": "wy", "w": "om"}   # component -> prefix of its sums
+PREFIXES = {"x": "wx", "y": "wy", "w": "om"}   # component -> prefix of its slab sums
 
 
 def check_mean(mean):

@@ -28,10 +28,9 @@ import numpy as np
 from ..statistics import function_of_means
 from .fluctuating import PREFIX, SlabObservable
 from .histogram import Histogram, density
-from .kinematics import central_sums, relative_velocities, slab_index
+from .kinematics import PREFIXES, central_sums, relative_velocities, slab_index
 
 COMPONENTS = ("x", "y", "w")
-PREFIXES = {"x": "wx", "y": "wy", "w": "om"}
 
 
 @attrs.define(eq=False, slots=False)
