@@ -2,20 +2,20 @@
 
 Keys (TOML names; the flags spell ``_`` as ``-``), defaults = the built-in scene:
 
-=============== =========== =====================================================
+=============== =========== ==================================================================
 shape           "dumbbell"  "dumbbell" (two fused disks) or "disk"
 aspect          1.0         L/D of the dumbbell (dumbbells only: refused for disks)
 n               216         number of bodies
 area_fraction   0.5         N A_body / box area
 restitution     0.8         normal coefficient of restitution e, in (0, 1]
-shear_rate      1.0         Lees-Edwards shear rate (1 / tau); 0 = periodic box
+shear_rate      1.0         Lees-Edwards shear rate (1 / tau), 1e-6 to 1e6; 0 = periodic box
 strain          20.0        strain to measure (time x shear rate; time if unsheared)
 equilibrate     "auto"      "auto" or a strain run before measuring
 sample_every    0.1         strain between samples
 seed            1           seed of the initial state, an integer >= 0
 out             (none)      HDF5 run file to write (its folder must exist)
 target_error    (none)      "S=0.005,T=0.01" or a TOML table {S = 0.005, T = 0.01}
-=============== =========== =====================================================
+=============== =========== ==================================================================
 
 ``describe`` turns a scene into the one line the command line prints, and
 ``memory_needed`` estimates the memory a new run takes, so that ``granflow run`` can
@@ -47,6 +47,7 @@ MEMORY_BASE = 350e6        # bytes: the compiled loops, loaded or being compiled
 MEMORY_PER_BODY = 600.0    # bytes per body
 MEMORY_PER_SAMPLE = 8e3    # bytes per sample, plus MEMORY_PER_SAMPLE_BODY per body
 MEMORY_PER_SAMPLE_BODY = 0.25
+SHEAR_RATE_RANGE = (1e-6, 1e6)  # 1 / tau: steady T within 1e+-12 of the initial T = 1
 MAX_BODIES = 10 ** 12      # refused before any estimate (it would be 600 TB)
 
 
@@ -134,6 +135,14 @@ def merged(*layers):
     if not 2 <= cfg["n"] <= MAX_BODIES:
         raise ParameterError(f"n must be an integer from 2 to {MAX_BODIES:.0e} (a body "
                              f"takes about {MEMORY_PER_BODY:g} bytes), got {cfg['n']}")
+    rate = abs(cfg["shear_rate"])
+    if rate and not SHEAR_RATE_RANGE[0] <= rate <= SHEAR_RATE_RANGE[1]:
+        raise ParameterError(
+            f"shear_rate must be 0 or of magnitude {SHEAR_RATE_RANGE[0]:g} to "
+            f"{SHEAR_RATE_RANGE[1]:g}, got {cfg['shear_rate']!r}: runs start at T = 1 "
+            "(m = 1, D = 1) and settle at T ~ (shear_rate D)^2, so other rates spend "
+            "the run heating or cooling across many decades. Results scale as "
+            "T / (shear_rate D)^2 and strain: shear_rate 1 gives them all")
     if cfg["seed"] < 0:
         raise ParameterError(f"seed must be an integer >= 0, got {cfg['seed']}")
     if cfg["shape"] == "disk" and any(layer.get("aspect") is not None for layer in layers):

@@ -448,7 +448,9 @@ class FusedDisks(Shape):
         radius = float(np.max(np.hypot(self.offsets[:, 0], self.offsets[:, 1]) + 0.5 * d))
         object.__setattr__(self, "bounding_radius", radius)
         if self.moment_of_inertia is None:
-            scale = max(radius, 1e-300)
+            # Green's theorem sums terms of order R^2 per arc: the centroid's round-off
+            # grows as eps R (R / r_min), R the bounding radius, r_min the smallest disk.
+            scale = max(radius, 1e-300) * max(1.0, radius / float(np.min(0.5 * d)))
             if math.hypot(xc, yc) > 1e-9 * scale:
                 raise ParameterError(
                     f"the union of these disks has its centroid at ({xc:.6g}, {yc:.6g}), "
