@@ -23,6 +23,8 @@ import granflow as gf
     (lambda: gf.Disk(0.0), "diameter"),
     (lambda: gf.Disk(math.nan), "diameter"),
     (lambda: gf.FusedDisks([[0.0, math.nan]]), "finite"),
+    (lambda: gf.FusedDisks([[0.1, 0.0]]), r"centroid at \(0.1, 0\)"),
+    (lambda: gf.FusedDisks([[-10.0, 0.0], [10.01, 0.0]]), r"centroid at \(0.005, 0\)"),
     (lambda: gf.LeesEdwards(math.inf), "shear_rate"),
 ], ids=lambda x: x if isinstance(x, str) else "")
 def test_invalid_parameters(make, words):
