@@ -30,7 +30,7 @@ INTEGRATORS = {"event": gf.EventDriven, "retro": lambda: gf.Retrospective(0.01)}
 CASES = [(s, r, b, "event", 40, 0.4, 2.0) for s in SHAPES for r in RULES for b in BOUNDARIES]
 CASES += [(s, "e08", b, "retro", 40, 0.4, 1.0) for s in ("disk", "dumbbell1")
           for b in BOUNDARIES]
-CASES += [("disk", "e08", "sheared", "event", 50_000, 0.5, 0.05)]   # the prefetching loop
+CASES += [("disk", "e08", "sheared", "event", 50_000, 0.5, 0.1)]   # the prefetching loop
 
 
 def key(case):
