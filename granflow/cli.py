@@ -30,7 +30,7 @@ import warnings
 from .config import DEFAULTS
 from .errors import GranflowError, ParameterError
 
-DEFAULT_SCENE = dict(DEFAULTS)   # the built-in scene (also used by granflow bench)
+DEFAULT_SCENE = dict(DEFAULTS)   # the built-in scene
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141           # 128 + SIGPIPE, as a shell reports a tool stopped by it

@@ -6,7 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from granflow import bench, bench_growth
+from granflow import bench
+from granflow.bench import growth as bench_growth, speed
 from granflow.cli import main
 from granflow.errors import GranflowError
 
@@ -30,10 +31,10 @@ def test_tiny_case_prints_one_json_line_with_the_spec_keys(capsys):
 
 
 def test_case_names_and_boundaries():
-    names = [c["case"] for c in bench.CASES]
+    names = [c["case"] for c in speed.CASES]
     assert len(names) == len(set(names))
-    assert {c["boundary"] for c in bench.CASES} == {"periodic", "lees-edwards"}
-    assert max(c["n"] for c in bench.CASES) == 1_000_000
+    assert {c["boundary"] for c in speed.CASES} == {"periodic", "lees-edwards"}
+    assert max(c["n"] for c in speed.CASES) == 1_000_000
 
 
 def test_missing_yardstick_exits_2_with_one_line(monkeypatch, tmp_path, capsys):
@@ -53,7 +54,7 @@ def test_timed_chunks_settle_at_the_chunk_wall_time(monkeypatch):
     # a fake simulation on a fake clock: advancing dt takes 3 dt seconds of "wall time";
     # from a first chunk 100x too short, chunks grow (at most 2x each) to CHUNK_WALL_S
     clock = [0.0]
-    monkeypatch.setattr(bench.time, "perf_counter", lambda: clock[0])
+    monkeypatch.setattr(speed.time, "perf_counter", lambda: clock[0])
 
     class Sim:
         chunks = []
@@ -63,12 +64,12 @@ def test_timed_chunks_settle_at_the_chunk_wall_time(monkeypatch):
             clock[0] += 3.0 * dt
 
     sim = Sim()
-    wall, sim_time = bench._advance_for(sim, 10.0, False, bench.CHUNK_WALL_S / 300.0)
+    wall, sim_time = speed._advance_for(sim, 10.0, False, speed.CHUNK_WALL_S / 300.0)
     assert wall == pytest.approx(3.0 * sim_time) and wall >= 10.0
     assert sim.chunks[1] == pytest.approx(2.0 * sim.chunks[0])
     assert all(b <= 2.0 * a * (1 + 1e-12) for a, b in zip(sim.chunks, sim.chunks[1:]))
-    assert sim.chunks[-1] * 3.0 == pytest.approx(bench.CHUNK_WALL_S)
-    assert len(sim.chunks) <= 7 + 10.0 / bench.CHUNK_WALL_S
+    assert sim.chunks[-1] * 3.0 == pytest.approx(speed.CHUNK_WALL_S)
+    assert len(sim.chunks) <= 7 + 10.0 / speed.CHUNK_WALL_S
 
 
 def test_growth_pairs_rounds_of_both_sizes_in_one_process():

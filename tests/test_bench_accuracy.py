@@ -7,7 +7,7 @@ import pathlib
 
 import pytest
 
-from granflow import bench_accuracy as acc
+from granflow.bench import accuracy as acc
 from granflow.cli import main
 from granflow.errors import GranflowError
 

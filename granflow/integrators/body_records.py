@@ -7,10 +7,10 @@ arrays ``pos`` (n, 2), ``vel`` (n, 2), ``ang``, ``angv``, ``tloc`` (n,): they ar
 of the record (strided numpy arrays, which numba compiles like any other). In large
 systems (``event_records.py``) the spare column holds the collision counter ``cnt``
 (an int64 view), which a prediction reads for every candidate it keeps: then it comes
-with the candidate's kinematics (``python examples/records_cost.py N disk event``:
+with the candidate's kinematics (``python -m granflow.bench.engine.records_cost N disk event``:
 -8 to -9 % per collision at N = 1e5 and 1e6; with everything in cache the strided
 counter costs +8 %, so small systems keep it contiguous).
-Measured with ``python examples/records_cost.py N case`` (CPU us per collision,
+Measured with ``python -m granflow.bench.engine.records_cost N case`` (CPU us per collision,
 smallest of six alternating chunks, separate arrays -> records): elastic periodic
 disks N = 1e4 1.11 -> 1.05 and 1.135 -> 1.098, N = 1e6 3.59 -> 3.48; sheared dumbbells
 N = 1e4 within the noise (3.71 / 3.54 / 3.30 -> 3.83 / 3.21 / 3.19, three runs).

@@ -28,7 +28,7 @@ REBASE_DRIFT = 0.5  # cells adjacent bands slide past each other per re-base per
 # bodies from which the loop prefetches the next event's data (event_loop.py): with
 # everything in cache it only costs (+30 % per collision at N = 1e3, +10 % at 1e4),
 # at 3e4 it breaks even; it saves 27 % (1e5) and 33 % (1e6) for periodic disks, 8 % for
-# sheared dumbbells at 1e5 (python examples/prefetch_cost.py N case; docs/performance.md).
+# sheared dumbbells at 1e5 (python -m granflow.bench.engine.prefetch_cost N case; docs/performance.md).
 # From here on the event entries are also kept in one record per body (event_records.py)
 PREFETCH_MIN_BODIES = 50_000
 CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "tloc", "cnt", "cell", "cmem",

@@ -43,7 +43,7 @@ re-based, so they stay small):
   and the rows of its partner's cells, when it comes up, and the records of the
   partner's cell members once its own prediction is done. If its event is a crossing,
   the cells are those around the cell it enters. Only loads are hinted: trajectories
-  are bit for bit those without it (examples/prefetch_cost.py). Such systems also keep
+  are bit for bit those without it (granflow/bench/engine/prefetch_cost.py). Such systems also keep
   their event entries in one record per body (event_records.py).
 
 Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.

@@ -11,7 +11,7 @@ event order is the same as with one.
 
 Why 4-ary with key and body side by side: the four children of a node are 64 bytes,
 one cache line when ``queue`` starts on a line (``event_queue_arrays`` aligns it), and
-the tree is half as deep as a binary one. ``python examples/event_queue_cost.py`` (a
+the tree is half as deep as a binary one. ``python -m granflow.bench.engine.event_queue_cost`` (a
 pop and two updates per step, CPU ns, against the binary tree with separate key and
 winner arrays that it replaced; two runs): N = 1e3 121-146 -> 94-110, 1e4 140-159 ->
 113-127, 1e5 207-212 -> 214-216, 1e6 389-539 -> 366-385. (An 8-ary tree was slower

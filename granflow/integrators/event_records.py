@@ -15,7 +15,7 @@ fields every event reads are in the first:
 
 The loop still takes the ten arrays: they are strided views of the record, like the
 body records. The engine uses them where it prefetches (``PREFETCH_MIN_BODIES``): with
-prefetching, fewer lines to fetch per event pays (``python examples/records_cost.py
+prefetching, fewer lines to fetch per event pays (``python -m granflow.bench.engine.records_cost
 1000000 disk event``, with the counter still in this record: 2.10-2.16 -> 1.95-2.03 us
 per collision of periodic disks); with everything in cache the strided views cost
 (N = 1e3: 0.81-0.86 -> 0.91-0.95 us). docs/performance.md, session 6.

@@ -80,7 +80,7 @@ class Retrospective(Integrator):
     adaptive: halve a step that leaves an overlap and retry (down to
     dt / 2^max_halvings), and double the step back towards dt after ``grow_after``
     accepted steps in a row; False keeps dt fixed and only counts the overlaps.
-    grow_after: 2 by default. Measured (examples/retrospective_grow_after.py, 013a13e)
+    grow_after: 2 by default. Measured (granflow/bench/engine/retrospective_grow_after.py, 013a13e)
     on 216 sheared dumbbells (L/D 1, e 0.8, dt 0.02 and 0.2, CPU time per unit strain):
     at area fraction 0.7, 1.06 s with 1 (every other attempt fails: 2.0 attempts per
     step), 0.95-1.00 s with 2 (1.42), 1.07 s with 4, 1.35-1.40 s with 8, 2.6 s with 64

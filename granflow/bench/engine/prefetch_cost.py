@@ -2,7 +2,7 @@
 event's data (``PREFETCH`` in ``granflow.integrators.event_loop``; the engine turns it
 on from ``PREFETCH_MIN_BODIES`` bodies).
 
-    python examples/prefetch_cost.py [N] [disk|diskle|dumbbell] [ROUNDS]
+    python -m granflow.bench.engine.prefetch_cost [N] [disk|diskle|dumbbell] [ROUNDS]
 
 One simulation (elastic periodic disks, disks e = 0.8 under Lees-Edwards shear rate 1,
 or sheared dumbbells L/D 1 at e = 0.8; area fraction 0.5) after an untimed stretch;
@@ -16,7 +16,7 @@ bodies, is a small part of them.
 import sys
 
 import granflow as gf
-from granflow.bench import cpu_us_per_collision
+from granflow.bench.speed import cpu_us_per_collision
 from granflow.integrators.event_driven import loop_for
 
 

@@ -2,7 +2,7 @@
 periodic disks (area fraction 0.5) as built by ``initial_state`` (labels in near cell
 order), with shuffled labels, and with labels sorted by cell row.
 
-    python examples/body_order_cost.py 1000000
+    python -m granflow.bench.engine.body_order_cost 1000000
 
 Each variant: ``advance(0.1)`` untimed, then three chunks of ``advance(0.3e6 / N)``
 timed with ``time.process_time``. docs/performance.md quotes its numbers.
@@ -13,7 +13,7 @@ import sys
 import numpy as np
 
 import granflow as gf
-from granflow.bench import cpu_us_per_collision
+from granflow.bench.speed import cpu_us_per_collision
 
 
 def us_per_collision(scene, state, label, n):

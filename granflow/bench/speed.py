@@ -1,4 +1,4 @@
-"""``granflow bench``: speed benchmarks of the event-driven engine.
+"""``granflow bench`` (speed): speed benchmarks of the event-driven engine.
 
 One line per case (``--json``: one JSON object per line). Cases: elastic disks in a
 periodic box at area fraction 0.5, N = 1e3 ... 1e6; disks with e = 0.8 under
@@ -25,9 +25,9 @@ repository root, or ``$GRANFLOW_YARDSTICK``) right after each case: the matching
 case, or for dumbbells the elastic periodic disks at the same N and area fraction
 (the issue states the dumbbell target against those), and reports granflow / C.
 
-``granflow bench accuracy`` is ``granflow.bench_accuracy``; ``granflow bench growth``
+``granflow bench accuracy`` is ``granflow.bench.accuracy``; ``granflow bench growth``
 (the growth of the cost per collision from N = 1e3 to 1e6, both sizes timed in
-alternation in one process) is ``granflow.bench_growth``.
+alternation in one process) is ``granflow.bench.growth``.
 """
 
 import json
@@ -39,8 +39,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from .cli import DEFAULT_SCENE
-from .errors import GranflowError
+from ..config import DEFAULTS as DEFAULT_SCENE
+from ..errors import GranflowError
 
 SEED = 1
 SHEAR_RATE = 1.0
@@ -76,40 +76,13 @@ QUICK_MAX_N = 10_000
 # The child process: the clock starts before granflow is imported.
 _CHILD = ("import time; t0 = time.perf_counter()\n"
           "import json, sys\n"
-          "from granflow.bench import child\n"
+          "from granflow.bench.speed import child\n"
           "print(json.dumps(child(t0, json.loads(sys.argv[1]), sys.argv[2], "
           "float(sys.argv[3]))))\n")
 
 
-def add_arguments(parser):
-    """Register the bench flags on an argparse parser (the speed bench, and
-    ``accuracy``: ``granflow.bench_accuracy``)."""
-    from . import bench_accuracy
-
-    parser.add_argument("suite", nargs="?", choices=("speed", "accuracy", "growth"),
-                        default="speed",
-                        help="speed (default): collisions per second against the C "
-                             "yardstick; accuracy: Retrospective against EventDriven "
-                             "(docs/accuracy.md); growth: cost per collision at N = 1e6 "
-                             "over N = 1e3, timed in alternation in one process")
-    parser.add_argument("--json", action="store_true", help="one JSON object per line")
-    parser.add_argument("--quick", action="store_true",
-                        help=f"speed: only N <= {QUICK_MAX_N} cases (under two minutes); "
-                             "accuracy: 2 scenes, 2 steps (under 10 minutes); growth: "
-                             "N = 1e3 -> 1e5, 4 rounds")
-    bench_accuracy.add_arguments(parser)
-    parser.add_argument("--compare-c", action="store_true",
-                        help="also run the C yardstick (../shared/yardstick from the "
-                             "repository root, or $GRANFLOW_YARDSTICK) and print granflow/C")
-    parser.add_argument("--case", action="append", metavar="NAME",
-                        help="run only this case (repeatable); names: "
-                             + ", ".join(c["case"] for c in CASES))
-    parser.add_argument("--seconds", type=float, default=None,
-                        help=f"wall time of each timed run (default {TIMED_S['full']:g}, "
-                             f"{TIMED_S['quick']:g} with --quick)")
-
-
 # ---------------------------------------------------------------- child process side
+
 
 def _scene(gf, spec):
     """The granflow Scene of a case."""
@@ -155,7 +128,7 @@ def _advance_for(sim, seconds, record, first_chunk, on_log=None):
 
 def cpu_us_per_collision(sim, duration):
     """Advance ``sim`` by ``duration`` (``record=False``) and return the CPU time it took
-    per collision, in microseconds: what the A/B scripts in examples/ compare (CPU
+    per collision, in microseconds: what the A/B scripts in granflow/bench/engine/ compare (CPU
     time, since other jobs on a shared machine disturb wall time more)."""
     collisions = sim.counters["collisions"]
     start = time.process_time()
@@ -344,20 +317,6 @@ def _measure(spec, seconds, cache_dir, compile_s):
 
 def main(args):
     """Run the selected cases; one line (or JSON object) per case on stdout."""
-    if args.suite == "accuracy":
-        if args.compare_c or args.case or args.seconds is not None:
-            raise GranflowError("--compare-c, --case and --seconds belong to the speed "
-                                "bench; granflow bench accuracy takes --quick, --json, --out")
-        from .bench_accuracy import main as accuracy_main
-
-        return accuracy_main(args)
-    if args.suite == "growth":
-        if args.case or args.seconds is not None or args.out:
-            raise GranflowError("--case, --seconds and --out do not apply to granflow bench "
-                                "growth; it takes --quick, --json, --compare-c")
-        from .bench_growth import main as growth_main
-
-        return growth_main(args)
     if args.out:
         raise GranflowError("--out belongs to granflow bench accuracy")
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):

@@ -2,7 +2,7 @@
 ``fused_time_to_contact`` calls (as ``predict_collisions`` searches them) against one
 ``fused_earliest_contact`` call per body.
 
-    python examples/earliest_contact_replay.py [--pairs 5] [--reps 20]
+    python -m granflow.bench.engine.earliest_contact_replay [--pairs 5] [--reps 20]
 
 Set-up: 2000 dumbbells (aspect 1), area fraction 0.5, e = 0.8, Lees-Edwards shear rate
 1, advanced by 2.0 time units. For every body, its candidate rows are built the way

@@ -5,7 +5,7 @@ contiguous arrays: the bodies' kinematics in one 64-byte record each
 event entries in one 128-byte record each (``granflow.integrators.event_records``;
 arrays ev_t, ev_j, ..., burst) and the collision counters cnt in the body records.
 
-    python examples/records_cost.py [N] [disk|dumbbell] [body|event]
+    python -m granflow.bench.engine.records_cost [N] [disk|dumbbell] [body|event]
 
 One simulation (elastic periodic disks, or sheared dumbbells L/D 1 at e = 0.8; area
 fraction 0.5) after an untimed stretch; then six rounds, each advancing a chunk with
@@ -20,7 +20,7 @@ import sys
 import numpy as np
 
 import granflow as gf
-from granflow.bench import cpu_us_per_collision
+from granflow.bench.speed import cpu_us_per_collision
 from granflow.integrators.body_records import body_records
 from granflow.integrators.event_records import EVENT_FIELDS, event_records
 

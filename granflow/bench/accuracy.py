@@ -46,7 +46,7 @@ import time
 from pathlib import Path
 
 
-from .errors import GranflowError, InelasticCollapse
+from ..errors import GranflowError, InelasticCollapse
 
 N = 216
 SEED = 1
@@ -104,7 +104,7 @@ def _scene(gf, spec, contact_time=None):
 
 
 def _observables():
-    from .observables import (CollisionFrequency, GranularTemperature,
+    from ..observables import (CollisionFrequency, GranularTemperature,
                               OrientationalOrder, Stress)
 
     return [OrientationalOrder(), GranularTemperature(), CollisionFrequency(), Stress()]
@@ -338,7 +338,7 @@ def plot(records, path):
     """Speed (strain per CPU second) against |error| of S, T and p: one colour per
     scene, halving solid, fixed step dashed, hollow markers within 3 sigma of the
     reference, EventDriven a star at the error it reaches in the same strain."""
-    from .plots import _matplotlib
+    from ..plots import _matplotlib
 
     figure = _matplotlib()
     import matplotlib

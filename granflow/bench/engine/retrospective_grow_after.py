@@ -3,7 +3,7 @@
 fractions 0.7 and 0.3 and user steps dt = 0.02 and 0.2 (the numbers quoted in
 ``Retrospective``'s docstring; about 3 minutes).
 
-    python examples/retrospective_grow_after.py
+    python -m granflow.bench.engine.retrospective_grow_after
 """
 
 import time

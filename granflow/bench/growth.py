@@ -33,9 +33,9 @@ import time
 
 import numpy as np
 
-from .bench import (C_MIN_COLLISIONS, EQUILIBRATION_TIME, SEED, _run_c,
+from ..errors import GranflowError
+from .speed import (C_MIN_COLLISIONS, EQUILIBRATION_TIME, SEED, _run_c,
                     cpu_us_per_collision, yardstick)
-from .errors import GranflowError
 
 AREA_FRACTION = 0.5
 CHUNK_CPU_S = 1.0

@@ -2,7 +2,7 @@
 it replaced (separate key and winner arrays, left child wins ties, one sibling read
 per level; granflow before commit "4-ary event queue").
 
-    python examples/event_queue_cost.py [--reps 1000000]
+    python -m granflow.bench.engine.event_queue_cost [--reps 1000000]
 
 Each step pops the root, gives that body a new key (root + exponential(1)) and gives a
 random body a new key, as a collision changes the keys of its two bodies. CPU time per

@@ -1,6 +1,6 @@
 """CPU time per collision of a scene, for A/B comparisons of engine versions.
 
-    python examples/cpu_per_collision.py disk,diskle,dumb 10000
+    python -m granflow.bench.engine.cpu_per_collision disk,diskle,dumb 10000
 
 Cases: ``disk`` elastic disks in a periodic box, ``diskle`` disks e = 0.8 under
 Lees-Edwards (shear rate 1), ``dumb`` dumbbells L/D = 1, e = 0.8, Lees-Edwards; all at
@@ -14,7 +14,7 @@ each checkout, a few seconds apart (docs/performance.md).
 import sys
 
 import granflow as gf
-from granflow.bench import cpu_us_per_collision
+from granflow.bench.speed import cpu_us_per_collision
 
 
 def scene(case):
