@@ -40,6 +40,7 @@ plugins:
             show_signature_annotations: false
             separate_signature: true
             filters: ["!^_"]
+            force_inspection: true
 validation:
   omitted_files: warn
   absolute_links: warn
