@@ -54,7 +54,7 @@ import math
 
 import numba as nb
 
-from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
+from granflow.integrators.collision import execute_collision, log_collision
 from granflow.integrators.event_queue import (queue_build, queue_path_lines, queue_root,
                                               queue_runner_up, queue_update)
 from granflow.integrators.periodic_index import (image_multiple, nearest_image,
@@ -446,37 +446,28 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
         wj = angv[j]
     gx = vel[i, 0] - vel[j, 0] - svx
     gy = vel[i, 1] - vel[j, 1]
-    nx, ny, cax, cay, cbx, cby = shape_contact(sp, sp, rx, ry, gx, gy, thi, wi, thj, wj)
-    if ROTATING:
-        gx += -angv[i] * cay + angv[j] * cby
-        gy += angv[i] * cax - angv[j] * cbx
+    hit = execute_collision(shape_contact, rule_impulse, ROTATING, DISSIPATIVE, sp, rp, rx,
+                            ry, gx, gy, thi, wi, thj, wj, t - lastc[i], t - lastc[j])
     cnt[i] += 1
     cnt[j] += 1
-    if gx * nx + gy * ny >= 0.0:
+    if not hit.approaching:
         ic[I_GRAZE] += 1
     else:
-        inv_m = 1.0 / sp[1]
-        inv_i = 1.0 / sp[2]
-        px, py = rule_impulse(rp, inv_m, inv_m, inv_i, inv_i, nx, ny, cax, cay, cbx, cby,
-                              gx, gy, t - lastc[i], t - lastc[j])
-        vel[i, 0] += px * inv_m
-        vel[i, 1] += py * inv_m
-        vel[j, 0] -= px * inv_m
-        vel[j, 1] -= py * inv_m
-        ta = cax * py - cay * px
-        tb = cbx * py - cby * px
+        vel[i, 0] += hit.dvx
+        vel[i, 1] += hit.dvy
+        vel[j, 0] -= hit.dvx
+        vel[j, 1] -= hit.dvy
         if ROTATING:
-            angv[i] += ta * inv_i
-            angv[j] -= tb * inv_i
-        elost = 0.0
+            angv[i] += hit.dwi
+            angv[j] += hit.dwj
         if DISSIPATIVE:
-            elost = kinetic_energy_lost(px, py, gx, gy, inv_m, inv_i, ta, tb)
-            fs[F_ELOST] += elost
+            fs[F_ELOST] += hit.energy_lost
         ic[I_COLL] += 1
         if RECORD:
             k = ic[I_LOG]
-            log_collision(k, fs[F_ELAPSED] + t, i, j, px, py, rx, ry, cax, cay, elost,
-                          log_t, log_i, log_j, log_p, log_r, log_c, log_e)
+            log_collision(k, fs[F_ELAPSED] + t, i, j, hit.px, hit.py, rx, ry, hit.cax,
+                          hit.cay, hit.energy_lost, log_t, log_i, log_j, log_p, log_r,
+                          log_c, log_e)
             ic[I_LOG] = k + 1
     collapsed = False
     for b in (i, j):

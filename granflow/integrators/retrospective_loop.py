@@ -45,7 +45,7 @@ import math
 import numba as nb
 import numpy as np
 
-from granflow.integrators.collision_record import kinetic_energy_lost, log_collision
+from granflow.integrators.collision import execute_collision, log_collision
 from granflow.integrators.periodic_index import nearest_image, neighbour_band
 
 # --- SPECIALISATION BEGIN ---
@@ -431,8 +431,6 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
                 local[2] += 1
     # 3. first collision of each body, in time order
     order = np.argsort(ct[:nc], kind="mergesort")
-    inv_m = 1.0 / sp[1]
-    inv_i = 1.0 / sp[2]
     elost_total = 0.0
     for q in range(nc):
         p = cidx[order[q]]
@@ -456,52 +454,43 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
             wj = angv[j]
             thi = ang0[i] + wi * tc
             thj = ang0[j] + wj * tc
-        nx, ny, cax, cay, cbx, cby = shape_contact(sp, sp, rx, ry, vx, vy, thi, wi, thj,
-                                                   wj)
-        gx = vx
-        gy = vy
-        if ROTATING:
-            gx += -wi * cay + wj * cby
-            gy += wi * cax - wj * cbx
+        t_abs = t0 + tc
+        hit = execute_collision(shape_contact, rule_impulse, ROTATING, DISSIPATIVE, sp, rp,
+                                rx, ry, vx, vy, thi, wi, thj, wj, t_abs - lastc[i],
+                                t_abs - lastc[j])
         tcol[i] = tc
         tcol[j] = tc
         partner[i] = j
         partner[j] = i
-        if gx * nx + gy * ny >= 0.0:
+        if not hit.approaching:
             local[3] += 1
             continue
-        t_abs = t0 + tc
-        px, py = rule_impulse(rp, inv_m, inv_m, inv_i, inv_i, nx, ny, cax, cay, cbx, cby,
-                              gx, gy, t_abs - lastc[i], t_abs - lastc[j])
         rest = h - tc
-        dv[i, 0] = px * inv_m
-        dv[i, 1] = py * inv_m
-        dv[j, 0] = -px * inv_m
-        dv[j, 1] = -py * inv_m
+        dv[i, 0] = hit.dvx
+        dv[i, 1] = hit.dvy
+        dv[j, 0] = -hit.dvx
+        dv[j, 1] = -hit.dvy
         for b in (i, j):
             vel[b, 0] += dv[b, 0]
             vel[b, 1] += dv[b, 1]
             pos[b, 0] += dv[b, 0] * rest
             pos[b, 1] += dv[b, 1] * rest
-        ta = cax * py - cay * px
-        tb = cbx * py - cby * px
         if ROTATING:
-            dw[i] = ta * inv_i
-            dw[j] = -tb * inv_i
+            dw[i] = hit.dwi
+            dw[j] = hit.dwj
             angv[i] += dw[i]
             angv[j] += dw[j]
             ang[i] += dw[i] * rest
             ang[j] += dw[j] * rest
         wrap_body(i, pos, vel, geo, bp, offset)
         wrap_body(j, pos, vel, geo, bp, offset)
-        elost = 0.0
         if DISSIPATIVE:
-            elost = kinetic_energy_lost(px, py, gx, gy, inv_m, inv_i, ta, tb)
-            elost_total += elost
+            elost_total += hit.energy_lost
         local[0] += 1
         if RECORD:
-            log_collision(log_k0 + local[4], t_abs, i, j, px, py, rx, ry, cax, cay, elost,
-                          log_t, log_i, log_j, log_p, log_r, log_c, log_e)
+            log_collision(log_k0 + local[4], t_abs, i, j, hit.px, hit.py, rx, ry, hit.cax,
+                          hit.cay, hit.energy_lost, log_t, log_i, log_j, log_p, log_r,
+                          log_c, log_e)
             local[4] += 1
     # 4. overlaps left: all of them (local[6]), and those a shorter step can remove
     # (local[5]): the pairs that end the step deeper (by more than tol) than they
