@@ -40,11 +40,12 @@ plugins:
             show_signature_annotations: false
             separate_signature: true
             filters: ["!^_"]
-            force_inspection: true
+            extensions:
+              - docs/griffe_attrs.py:AttrsInit
 validation:
   omitted_files: warn
   absolute_links: warn
   unrecognized_links: warn
   anchors: warn
 exclude_docs: |
-  figures/*.py
+  *.py
