@@ -34,7 +34,18 @@ EQUILIBRATE_CAP = 200.0   # strain: "auto" gives up after this much
 
 
 def steady_state_possible(scene):
-    """(True, "") if the scene can reach a steady state, else (False, why)."""
+    """Whether the scene can reach a steady state (module docstring).
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    possible : bool
+    why : str
+        "" if possible, else the reason.
+    """
     sheared = scene.boundary.sheared
     lossy = scene.rule.dissipative
     if sheared and not lossy:

@@ -91,8 +91,32 @@ def _thermal_velocities(scene, state, rng, temperature=1.0):
 def initial_state(scene, n, area_fraction, seed=None, melt=None):
     """An overlap-free State of ``n`` bodies of ``scene.shape`` at ``area_fraction``.
 
-    See the module docstring for the method. ``melt`` (time units) overrides the
-    melting time; ``seed`` makes it reproducible.
+    See the module docstring for the method.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its shape and boundary (the shear profile of the velocities) are used.
+    n : int
+        Number of bodies, >= 2.
+    area_fraction : float
+        N A_body / box area, in (0, 1); the box is square.
+    seed : int, optional
+        Makes the state reproducible.
+    melt : float, optional
+        Time units of elastic dynamics that randomise the orientations (default
+        2 D / sqrt(T) for rotating shapes, 0 for disks).
+
+    Returns
+    -------
+    State
+        Maxwellian velocities at T = 1 plus the boundary's shear profile.
+
+    Raises
+    ------
+    granflow.ParameterError
+        For bad arguments, a box the engines cannot run, or an area fraction beyond
+        what the lattice construction reaches.
     """
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
         raise ParameterError(f"n must be an integer >= 2, got {n!r}")

@@ -56,8 +56,25 @@ def _full_name(cls):
 
 
 def register(cls):
-    """Make the component class ``cls`` rebuildable by name from ``to_dict()`` output
-    (see the module docstring); returns ``cls``."""
+    """Make the component class ``cls`` rebuildable by name from ``to_dict()`` output.
+
+    See the module docstring and docs/kernels.md, "Files".
+
+    Parameters
+    ----------
+    cls : type
+        A subclass of ``Shape``, ``CollisionRule``, ``Boundary`` or ``Observable``.
+
+    Returns
+    -------
+    type
+        ``cls`` itself, so ``register`` also works as a class decorator.
+
+    Raises
+    ------
+    granflow.ParameterError
+        If another class of the same kind is registered under the same name.
+    """
     key = (kind_of(cls), cls.__name__)
     known = _CLASSES.get(key)
     if known is not None and _full_name(known) != _full_name(cls):

@@ -19,8 +19,22 @@ def _array():
 class State:
     """A plain container; edit its arrays freely, ``Simulation`` copies and validates.
 
-    positions (n, 2), velocities (n, 2), angles (n,), angular_velocities (n,),
-    box (2,) = (lx, ly), time (float), shear_offset (float, in [0, lx); 0 if periodic).
+    Parameters
+    ----------
+    positions : array_like, shape (n, 2)
+        Reference points (centres of mass) of the bodies (D).
+    velocities : array_like, shape (n, 2)
+        Lab-frame velocities, the shear flow included (D / time).
+    angles : array_like, shape (n,)
+        Orientations (rad, counter-clockwise).
+    angular_velocities : array_like, shape (n,)
+        Spins (rad / time, counter-clockwise).
+    box : array_like, shape (2,)
+        (lx, ly) (D).
+    time : float
+        Simulation time. Default 0.
+    shear_offset : float
+        x shift of the image row above, in [0, lx); 0 if periodic. Default 0.
     """
 
     positions: np.ndarray = _array()
@@ -43,7 +57,14 @@ class State:
                      self.shear_offset)
 
     def validate(self):
-        """Raise ParameterError unless shapes agree and every number is finite."""
+        """Check the arrays.
+
+        Raises
+        ------
+        granflow.ParameterError
+            Unless the array shapes agree, every number is finite, there are at least
+            2 bodies and the box sides are positive.
+        """
         n = len(self.positions)
         expect = {"positions": (n, 2), "velocities": (n, 2), "angles": (n,),
                   "angular_velocities": (n,), "box": (2,)}
@@ -64,7 +85,17 @@ class State:
                 raise ParameterError(f"State.{name} must be finite")
 
     def kinetic_energy(self, shape):
-        """(translational, rotational) kinetic energy summed over bodies (lab frame)."""
+        """Kinetic energy summed over the bodies (lab frame).
+
+        Parameters
+        ----------
+        shape : Shape
+            Gives the mass and moment of inertia.
+
+        Returns
+        -------
+        translational, rotational : float
+        """
         trans = 0.5 * shape.mass * float(np.sum(self.velocities ** 2))
         rot = 0.5 * shape.moment_of_inertia * float(np.sum(self.angular_velocities ** 2))
         return trans, rot

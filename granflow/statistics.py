@@ -75,13 +75,23 @@ TREND_MIN = 2 * MIN_SAMPLES   # shorter tails are not tested for a trend
 class Estimate:
     """A mean (or a function of means) with its one-sigma standard error.
 
-    value, error: float (or arrays of equal shape, for profiles); n_samples: samples
-    used after the cut; cut: samples dropped at the start; n_effective: number of
-    effectively independent samples, var(x) / error^2 (nan for derived quantities
-    where it is undefined); converged: False if the blocking found no plateau (the
-    error is then a lower bound) or the series was too short for blocking; trending:
-    True if the series still drifts after the cut (``trend``): there is then no steady
-    value, and the error bar means nothing.
+    Attributes
+    ----------
+    value, error : float or numpy.ndarray
+        The mean and its standard error (arrays of equal shape for profiles).
+    n_samples : int
+        Samples used after the cut.
+    cut : int
+        Samples dropped at the start.
+    n_effective : float
+        Number of effectively independent samples, var(x) / error^2 (nan for derived
+        quantities, where it is undefined).
+    converged : bool
+        False if the blocking found no plateau (the error is then a lower bound) or
+        the series was too short for blocking.
+    trending : bool
+        True if the series still drifts after the cut (``trend``): there is then no
+        steady value, and the error bar means nothing.
     """
 
     value: object
@@ -143,6 +153,18 @@ def steady_state_start(x, batch=MSER_BATCH):
     Series with fewer than 4 batches return 0 (nothing can be told apart); a series
     with fewer than 4 * ``batch`` samples is analysed with batch 1. Non-finite samples
     make the answer 0.
+
+    Parameters
+    ----------
+    x : array_like
+        1D series.
+    batch : int
+        Samples per MSER batch.
+
+    Returns
+    -------
+    int
+        Number of leading samples to drop.
     """
     x = _as_series(x)
     n = len(x)
@@ -165,11 +187,20 @@ def steady_state_start(x, batch=MSER_BATCH):
 
 
 def trend(x):
-    """(drift z, trending) of a steady-state tail ``x`` (module docstring, item 3).
+    """Whether a steady-state tail ``x`` still drifts (module docstring, item 3).
 
-    z = |m_2 - m_1| / sqrt(e_1^2 + e_2^2) between the means of the two halves;
-    trending = z > ``TREND_Z``. Tails shorter than ``TREND_MIN`` samples, or constant
-    ones, give (nan, False): nothing can be told.
+    Parameters
+    ----------
+    x : array_like
+        1D series after the cut.
+
+    Returns
+    -------
+    z : float
+        |m_2 - m_1| / sqrt(e_1^2 + e_2^2) between the means of the two halves (nan
+        for tails shorter than ``TREND_MIN`` samples, or constant ones).
+    trending : bool
+        z > ``TREND_Z`` (False where z is nan: nothing can be told).
     """
     x = _as_series(x)
     n = len(x)
@@ -188,7 +219,15 @@ def trend(x):
 def blocking(x):
     """Flyvbjerg-Petersen blocking of ``x`` with the plateau criterion of Lee et al.
 
-    Returns the whole table (``Blocking``); see the module docstring.
+    Parameters
+    ----------
+    x : array_like
+        1D correlated series.
+
+    Returns
+    -------
+    Blocking
+        The whole table; see the module docstring.
     """
     x = _as_series(x)
     n = len(x)
@@ -229,11 +268,20 @@ def blocking(x):
 
 
 def block_error(x):
-    """(mean, standard error of the mean) of a correlated series, by blocking.
+    """Mean and standard error of the mean of a correlated series, by blocking.
 
     Short series are handled without failing: no sample gives (nan, nan), one sample
     (x, nan), fewer than ``MIN_SAMPLES`` the naive std / sqrt(n) (see ``blocking`` for
     whether a plateau was found).
+
+    Parameters
+    ----------
+    x : array_like
+        1D series.
+
+    Returns
+    -------
+    mean, error : float
     """
     b = blocking(x)
     return b.mean, b.stderr
@@ -252,10 +300,19 @@ def resolve_cut(cut, *series):
 
 
 def mean_with_error(x, cut="auto"):
-    """Steady-state mean of ``x`` with its blocking standard error, as an ``Estimate``.
+    """Steady-state mean of ``x`` with its blocking standard error.
 
-    ``cut``: "auto" (MSER, ``steady_state_start``) or the number of leading samples
-    to drop.
+    Parameters
+    ----------
+    x : array_like
+        1D series.
+    cut : "auto" or int
+        "auto" (MSER, ``steady_state_start``) or the number of leading samples to
+        drop.
+
+    Returns
+    -------
+    Estimate
     """
     x = _as_series(x)
     c = min(resolve_cut(cut, x), len(x))
@@ -292,6 +349,22 @@ def function_of_means(f, series, cut="auto", step=1e-6):
     The gradient is taken by central differences with relative ``step``. The same cut
     (the largest MSER cut among the series if "auto") is applied to every series.
     A non-finite value gives a nan error.
+
+    Parameters
+    ----------
+    f : callable
+        f(mu_1, ..., mu_k) -> float.
+    series : sequence of array_like
+        k equally long 1D series.
+    cut : "auto" or int
+        As in ``mean_with_error``.
+    step : float
+        Relative step of the central differences.
+
+    Returns
+    -------
+    Estimate
+        n_effective is nan.
     """
     cols = [_as_series(s) for s in series]
     if not cols:

@@ -1,4 +1,6 @@
-"""``granflow bench accuracy``: speed against error of the two integrators (issue 4).
+"""``granflow bench accuracy``: speed against error of the two integrators.
+
+The results and conclusions of the full sweep are in docs/accuracy.md.
 
 For each scene of ``SCENES`` (N = 216 dumbbells, Lees-Edwards shear rate 1, seed 1):
 

@@ -1,11 +1,12 @@
 """``granflow bench growth``: how the cost per collision grows with N, timed in one process.
 
-The issue's target: the cost per collision of elastic disks in a periodic box (area
-fraction 0.5) grows less than 2x from N = 1e3 to N = 1e6. Two cases of the speed bench
-(``granflow bench --case disk-periodic-e1-N1000 --case disk-periodic-e1-N1000000``) run
-in separate processes a minute apart, and on a shared machine the N = 1e6 case moves by
-up to 30 % from one process to the next (docs/performance.md, session 7), so their ratio
-measures the machine as much as the code. Here both systems live in one process and are
+The target (docs/performance.md, "Targets"): the cost per collision of elastic disks
+in a periodic box (area fraction 0.5) grows less than 2x from N = 1e3 to N = 1e6. Two
+cases of the speed bench (``granflow bench --case disk-periodic-e1-N1000 --case
+disk-periodic-e1-N1000000``) run in separate processes a minute apart, and on a shared
+machine the N = 1e6 case moves by up to 30 % from one process to the next
+(docs/performance.md, "What is measured"), so their ratio measures the machine as much
+as the code. Here both systems live in one process and are
 timed in alternation:
 
 1. the initial state of each size (seed 1), ``Simulation``, ``advance(0)`` (compiled or

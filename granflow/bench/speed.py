@@ -20,10 +20,11 @@ peak memory (VmHWM of the child) belong to that case alone:
   and the virial compressibility Z from a separate, shorter recorded segment, next to
   Henderson's equation of state.
 
-``--compare-c`` runs the C yardstick (``../shared/yardstick/run.sh`` from the
-repository root, or ``$GRANFLOW_YARDSTICK``) right after each case: the matching disk
-case, or for dumbbells the elastic periodic disks at the same N and area fraction
-(the issue states the dumbbell target against those), and reports granflow / C.
+``--compare-c`` runs the C yardstick (``yardstick()``: where it is looked for is in
+docs/performance.md, "Commands") right after each case: the matching disk case, or for
+dumbbells the elastic periodic disks at the same N and area fraction (the dumbbell
+target is stated against those, docs/performance.md, "Targets"), and reports
+granflow / C.
 
 ``granflow bench accuracy`` is ``granflow.bench.accuracy``; ``granflow bench growth``
 (the growth of the cost per collision from N = 1e3 to 1e6, both sizes timed in

@@ -27,7 +27,19 @@ class BoundaryKernels(NamedTuple):
 
 
 class Boundary(abc.ABC):
-    """Images and mean flow of a 2D periodic box. Subclasses are attrs classes."""
+    """Images and mean flow of a 2D periodic box. Subclasses are attrs classes.
+
+    The kernel contract (the ``image`` function ``kernels()`` returns) is in the module
+    docstring of ``granflow.boundaries.base`` and in docs/kernels.md; the geometry of
+    the images is in docs/conventions.md, "Boundaries".
+
+    Attributes
+    ----------
+    shear_rate : float
+        Velocity gradient d v_x / d y of the mean flow (1 / time); 0 without shear.
+    sheared : bool
+        True if image rows slide (the engine then compiles the shear offset).
+    """
 
     @property
     @abc.abstractmethod
@@ -41,7 +53,13 @@ class Boundary(abc.ABC):
 
     @abc.abstractmethod
     def params(self) -> np.ndarray:
-        """The flat float64 parameter array; entry 0 is the shear rate."""
+        """The parameters handed to the kernel.
+
+        Returns
+        -------
+        numpy.ndarray
+            Flat float64 array; entry 0 is the shear rate.
+        """
 
     @abc.abstractmethod
     def kernels(self) -> BoundaryKernels:
@@ -49,14 +67,49 @@ class Boundary(abc.ABC):
 
     @abc.abstractmethod
     def to_dict(self) -> dict:
-        """A JSON-able description (``granflow.boundaries.from_dict`` rebuilds it)."""
+        """A JSON-able description of the boundary.
+
+        Returns
+        -------
+        dict
+            ``{"type": <class name>, ...}``; ``granflow.boundaries.from_dict`` rebuilds
+            it.
+        """
 
     def streaming_velocity(self, y, box):
-        """Mean flow v_x at height y (array or float): shear_rate * (y - ly/2)."""
+        """Mean flow v_x at height y: shear_rate (y - ly / 2).
+
+        Parameters
+        ----------
+        y : float or array_like
+            Heights (D).
+        box : array_like
+            (lx, ly).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            v_x of the mean flow at each height.
+        """
         return self.shear_rate * (np.asarray(y) - 0.5 * box[1])
 
     def separation(self, ri, rj, box, shear_offset):
-        """Minimum-image separation ri - rj (n, 2) across the (sheared) images."""
+        """Minimum-image separation ri - rj across the (sheared) images.
+
+        Parameters
+        ----------
+        ri, rj : array_like
+            Positions, (n, 2) or (2,).
+        box : array_like
+            (lx, ly).
+        shear_offset : float
+            x shift of the image row above (``State.shear_offset``).
+
+        Returns
+        -------
+        numpy.ndarray
+            (n, 2) separations.
+        """
         d = np.array(ri, dtype=float) - np.asarray(rj, dtype=float)
         d = np.atleast_2d(d)
         ky = np.round(d[:, 1] / box[1])

@@ -22,7 +22,17 @@ def lees_edwards_image(bp, lx, ly, offset, ky):
 
 @attrs.frozen
 class LeesEdwards(Boundary):
-    """Homogeneous shear at ``shear_rate`` (1 / time; the paper's units set it to 1)."""
+    """Lees-Edwards boundaries: homogeneous shear, mean flow v_x = shear_rate (y - ly/2).
+
+    Image row ky sits at (x + ky delta + kx lx, y + ky ly) and moves with
+    (v_x + ky shear_rate ly, v_y), delta = shear_rate ly t mod lx
+    (docs/conventions.md, "Boundaries").
+
+    Parameters
+    ----------
+    shear_rate : float
+        1 / time; the paper's units set it to 1. Default 1.
+    """
 
     _rate: float = attrs.field(default=1.0, alias="shear_rate",
                                converter=lambda g: finite("shear_rate", g))

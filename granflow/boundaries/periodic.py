@@ -15,7 +15,7 @@ def periodic_image(bp, lx, ly, offset, ky):
 
 @attrs.frozen
 class Periodic(Boundary):
-    """Periodic in x and y; shear rate 0."""
+    """Periodic in x and y: images at (x + kx lx, y + ky ly), no mean flow."""
 
     @property
     def shear_rate(self):

@@ -1,4 +1,4 @@
-"""The paper's observables (DESIGN section 6) and the ``Observable`` protocol.
+"""The paper's observables and the ``Observable`` protocol (docs/observables.md).
 
 ``paper()`` returns a fresh list of the full set; ``observe`` drives any list of them
 over a simulation; ``collect`` gathers their results. See ``base`` for the protocol and
@@ -30,9 +30,17 @@ BUILTIN = {cls.__name__: cls for cls in (
 
 
 def paper(scene=None):
-    """A fresh list of the paper's observables, with default parameters; with ``scene``
-    only those that apply to it (``Observable.applies_to``: no order parameter or mean
-    spin for disks)."""
+    """A fresh list of the paper's observables, with default parameters.
+
+    Parameters
+    ----------
+    scene : Scene, optional
+        If given, only the observables that apply to it (``Observable.applies_to``: no
+        order parameter or mean spin for disks).
+
+    Returns
+    -------
+    list of Observable"""
     full = [OrientationalOrder(), GranularTemperature(), VelocityDistribution(),
             CollisionFrequency(), Stress(), Dissipation(), MeanAngularVelocity(),
             Profiles(), PaperRatios(), EnergyBalance()]
@@ -66,8 +74,20 @@ def from_dict(data, registry=None):
 
 
 def collect(observables, cut="auto"):
-    """dict observable name -> its ``result(cut)``. With ``cut="auto"`` one common cut,
-    the largest MSER cut of all observables, is used for all of them."""
+    """The results of every observable, cut alike.
+
+    Parameters
+    ----------
+    observables : list of Observable
+        Observables fed by the same driver.
+    cut : "auto" or int
+        "auto": one common cut, the largest MSER cut of all observables, for all of
+        them; an integer: that many leading samples.
+
+    Returns
+    -------
+    dict
+        Observable name -> its ``result(cut)``."""
     if isinstance(cut, str):
         cut = max([o.resolve_cut(cut) for o in observables] or [0])
     return {o.name: o.result(cut) for o in observables}

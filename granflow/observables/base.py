@@ -62,10 +62,18 @@ class Observable(abc.ABC):
     """Base class of every observable (subclasses are attrs classes; their attrs fields
     are their parameters, and ``to_dict`` serialises them).
 
-    Class attributes: ``name`` (the key under which a run stores it), ``needs`` (one of
-    "snapshots", "log", "both"), ``units`` (series and result keys -> units string).
     Subclasses implement ``sample`` and/or ``collisions`` (recording with
-    ``_record``), and ``result``.
+    ``_record``), and ``result``. The protocol is in the module docstring and in
+    docs/observables.md.
+
+    Attributes
+    ----------
+    name : str
+        Class attribute: the key under which a run stores it.
+    needs : str
+        Class attribute: "snapshots", "log" or "both": what the driver feeds it.
+    units : dict
+        Class attribute: series and result keys -> units string.
     """
 
     name: ClassVar[str] = "observable"
@@ -74,7 +82,14 @@ class Observable(abc.ABC):
 
     # -- protocol ---------------------------------------------------------------------
     def start(self, scene, state):
-        """Reset and remember the scene and the starting state (no sample is taken)."""
+        """Reset and remember the scene and the starting state (no sample is taken).
+
+        Parameters
+        ----------
+        scene : Scene
+        state : State
+            Synchronised, at the start of the measurement.
+        """
         if self.needs not in NEEDS:
             raise ValueError(f"{type(self).__name__}.needs must be one of {NEEDS}")
         self.scene = scene
@@ -89,23 +104,47 @@ class Observable(abc.ABC):
         self._durations = []
 
     def sample(self, state):
-        """Record what a synchronised snapshot at the end of an interval shows."""
+        """Record what a synchronised snapshot at the end of an interval shows.
+
+        Parameters
+        ----------
+        state : State
+            At the end of the interval.
+        """
         self._check_started()
         self._times.append(float(state.time))
         self.last_state = state
 
     def collisions(self, log, duration):
-        """Record what the collision log of one interval (of length ``duration``) shows."""
+        """Record what the collision log of one interval shows.
+
+        Parameters
+        ----------
+        log : CollisionLog
+            Every collision of the interval.
+        duration : float
+            Length of the interval, > 0.
+        """
         self._check_started()
         if not duration > 0:
             raise ValueError(f"duration must be > 0, got {duration!r}")
         self._durations.append(float(duration))
 
     def result(self, cut="auto"):
-        """dict name -> ``statistics.Estimate`` after dropping ``cut`` samples.
+        """The steady-state results.
 
         By default the mean and block error of every series; observables with derived
         quantities extend it.
+
+        Parameters
+        ----------
+        cut : "auto" or int
+            Leading samples to drop ("auto": the largest MSER cut among the series).
+
+        Returns
+        -------
+        dict
+            Result key -> ``statistics.Estimate``.
         """
         self._check_samples()
         return self._means(cut)

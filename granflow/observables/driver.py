@@ -10,11 +10,28 @@ from ..errors import ParameterError
 
 def observe(simulation, observables, duration, every, equilibrate=0.0):
     """Run ``simulation`` for ``equilibrate`` (not observed), then ``duration`` in
-    intervals of ``every`` (times in the simulation's time unit; strain = time x shear
-    rate), feeding each observable; returns the observables.
+    intervals of ``every``, feeding each observable.
 
-    ``duration`` is rounded to a whole number of intervals. The log is recorded only if
-    an observable needs it.
+    The log is recorded only if an observable needs it.
+
+    Parameters
+    ----------
+    simulation : Simulation
+        Advanced in place.
+    observables : list of Observable
+        Started on the state after ``equilibrate``.
+    duration : float
+        Time measured (the simulation's time unit; strain = time x shear rate),
+        rounded to a whole number of intervals.
+    every : float
+        Length of one interval, > 0.
+    equilibrate : float
+        Time run first, unobserved. Default 0.
+
+    Returns
+    -------
+    list of Observable
+        ``observables``, fed; ``collect`` gives their results.
     """
     if not every > 0:
         raise ParameterError(f"every must be > 0, got {every!r}")

@@ -42,7 +42,21 @@ class RuleKernels(NamedTuple):
 
 
 class CollisionRule(abc.ABC):
-    """The law of impact at a contact. Subclasses are attrs classes."""
+    """The law of impact at a contact. Subclasses are attrs classes.
+
+    The kernel contract (the ``impulse`` function ``kernels()`` returns, its arguments
+    and what it must conserve) is in the module docstring of ``granflow.rules.base``
+    and in docs/kernels.md.
+
+    Attributes
+    ----------
+    dissipative : bool
+        True if a collision can lose kinetic energy (the engine compiles the energy
+        bookkeeping only then).
+    smooth : bool
+        Class attribute: True if the impulse is always along the normal (checked by
+        ``granflow.testing.check_collision``). Default False.
+    """
 
     @property
     @abc.abstractmethod
@@ -51,23 +65,52 @@ class CollisionRule(abc.ABC):
 
     @abc.abstractmethod
     def params(self) -> np.ndarray:
-        """The flat float64 parameter array handed to the kernel."""
+        """The parameters handed to the kernel.
+
+        Returns
+        -------
+        numpy.ndarray
+            Flat float64 array, the kernel's ``rp``.
+        """
 
     @abc.abstractmethod
     def kernels(self) -> RuleKernels:
-        """The compiled impulse of this rule type."""
+        """The compiled impulse of this rule type.
+
+        Returns
+        -------
+        RuleKernels
+            ``impulse``: a module-level ``numba.njit`` function.
+        """
 
     @abc.abstractmethod
     def to_dict(self) -> dict:
-        """A JSON-able description (``granflow.rules.from_dict`` rebuilds it)."""
+        """A JSON-able description of the rule.
+
+        Returns
+        -------
+        dict
+            ``{"type": <class name>, ...}``; ``granflow.rules.from_dict`` rebuilds it.
+        """
 
     #: True if the impulse is always along the normal (smooth bodies: no friction).
     smooth: bool = False
 
     def normal_restitution(self, gn: float, since_a: float, since_b: float):
-        """The restitution e this rule promises for a contact approaching at normal
-        contact velocity ``gn`` = n . g < 0, ``since_a`` / ``since_b`` the time since
-        each body's previous collision (inf if none): n . g' = -e gn. ``None`` (this
-        default) if the rule declares no such law; it then gets only the
-        conservation checks of ``granflow.testing``."""
+        """The restitution e this rule promises: n . g' = -e gn.
+
+        Parameters
+        ----------
+        gn : float
+            Normal contact velocity n . g < 0 before the collision.
+        since_a, since_b : float
+            Time since each body's previous collision (inf if none), as the kernel
+            receives them.
+
+        Returns
+        -------
+        float or None
+            e, or ``None`` (this default) if the rule declares no such law; it then
+            gets only the conservation checks of ``granflow.testing``.
+        """
         return None

@@ -53,7 +53,16 @@ def _restitution(e):
 
 @attrs.frozen
 class NormalRestitution(CollisionRule):
-    """Smooth bodies, normal coefficient of restitution ``e`` in (0, 1]."""
+    """Smooth bodies with a normal coefficient of restitution (paper eq. 2.1-2.2).
+
+    The impulse on a is J n with J = -(1 + e) g.n / (1/m_a + 1/m_b + (ca x n)^2 / I_a
+    + (cb x n)^2 / I_b) (docs/conventions.md, "Collisions").
+
+    Parameters
+    ----------
+    e : float
+        Coefficient of restitution, in (0, 1]; 1 is elastic.
+    """
 
     e: float = attrs.field(converter=_restitution)
 

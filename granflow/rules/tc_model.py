@@ -36,8 +36,19 @@ def _normal_rule(rule):
 
 @attrs.frozen
 class TCModel(CollisionRule):
-    """``rule`` (a NormalRestitution), made elastic within ``contact_time`` of a body's
-    previous collision."""
+    """The TC model (Luding & McNamara 1998): ``rule``, made elastic within
+    ``contact_time`` of a body's previous collision.
+
+    The standard remedy for inelastic collapse (docs/engine.md, "Inelastic collapse").
+
+    Parameters
+    ----------
+    rule : NormalRestitution
+        The rule applied to every other collision.
+    contact_time : float
+        > 0, in the run's time unit; typical values are 1e-6 to 1e-3 of the mean free
+        time.
+    """
 
     rule: NormalRestitution = attrs.field(validator=lambda s, a, v: _normal_rule(v))
     contact_time: float = attrs.field(converter=lambda t: positive(

@@ -1,9 +1,10 @@
 """The abstract ``Shape``: geometry and inertia of one rigid hard body in 2D.
 
-Kernel contract (DESIGN section 3). ``shape.kernels()`` returns a ``ShapeKernels``
+Kernel contract (docs/kernels.md; how the engine uses it: docs/engine.md and
+docs/architecture.md). ``shape.kernels()`` returns a ``ShapeKernels``
 named tuple of module-level ``numba.njit`` functions; the event loop captures them as
 compile-time constants, so they must be importable by ``module.name`` (the loop's
-generated source imports them; see ``granflow.integrators.codegen``). Parameters
+generated source imports them; see ``granflow.codegen``). Parameters
 travel as the flat float64 array ``shape.params()``; ``pa`` and ``pb`` below are the
 arrays of bodies a and b. All relative quantities are "a minus b":
 ``rx, ry`` = position_a - position_b (centres of mass, one image chosen by the
@@ -72,10 +73,23 @@ class Shape(abc.ABC):
     """Geometry and inertia of one rigid hard body.
 
     Subclasses are attrs classes that validate their parameters in the constructor and
-    provide ``area``, ``mass``, ``moment_of_inertia`` (about the centre of mass, mass x
-    length^2), ``bounding_radius`` (the largest distance from the centre of mass to a
-    point of the body), ``params()``, ``kernels()``, ``to_dict()`` and ``disks()``
-    (body-frame centres and diameters of the disks that draw it).
+    provide the properties and methods below. The kernel contract (the functions
+    ``kernels()`` returns and the layout of ``params()``) is in the module docstring of
+    ``granflow.shapes.base`` and in docs/kernels.md.
+
+    Attributes
+    ----------
+    rotating : bool
+        Class attribute: False if the body's contacts never depend on its spin (a
+        disk); the engine then compiles no rotation. Default True.
+    area : float
+        Exact area of the body (D^2).
+    mass : float
+        Mass of the body (m).
+    moment_of_inertia : float
+        About the centre of mass (m D^2).
+    bounding_radius : float
+        Largest distance from the centre of mass to a point of the body (D).
     """
 
     rotating = True
@@ -110,16 +124,45 @@ class Shape(abc.ABC):
 
     @abc.abstractmethod
     def params(self) -> np.ndarray:
-        """The flat float64 parameter array handed to the kernels."""
+        """The parameters handed to the kernels.
+
+        Returns
+        -------
+        numpy.ndarray
+            Flat float64 array starting ``[k, mass, moment_of_inertia,
+            bounding_radius]`` (the engine reads these), then what the kernels read.
+        """
 
     @abc.abstractmethod
     def kernels(self) -> ShapeKernels:
-        """The compiled kernels of this shape type."""
+        """The compiled kernels of this shape type.
+
+        Returns
+        -------
+        ShapeKernels
+            ``time_to_contact``, ``contact``, ``gap`` and optionally
+            ``earliest_contact``: module-level ``numba.njit`` functions.
+        """
 
     @abc.abstractmethod
     def to_dict(self) -> dict:
-        """A JSON-able description from which ``granflow.shapes.from_dict`` rebuilds it."""
+        """A JSON-able description of the shape.
+
+        Returns
+        -------
+        dict
+            ``{"type": <class name>, <parameter>: <value>, ...}``, from which
+            ``granflow.shapes.from_dict`` rebuilds it.
+        """
 
     @abc.abstractmethod
     def disks(self):
-        """(centres (k, 2), diameters (k,)) in the body frame, for drawing."""
+        """The disks that draw the body.
+
+        Returns
+        -------
+        centres : numpy.ndarray
+            (k, 2) body-frame centres (D).
+        diameters : numpy.ndarray
+            (k,) diameters (D).
+        """

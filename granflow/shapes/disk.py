@@ -48,7 +48,18 @@ DISK_KERNELS = ShapeKernels(disk_time_to_contact, disk_contact, disk_gap)
 
 @attrs.frozen(eq=False)
 class Disk(Shape):
-    """A hard disk (units: D = 1, m = 1 by default); I = m D^2 / 8 (uniform lamina)."""
+    """A hard disk (units: D = 1, m = 1 by default); I = m D^2 / 8 (uniform lamina).
+
+    Its contacts do not depend on spin (``rotating = False``): a disk scene compiles no
+    rotation.
+
+    Parameters
+    ----------
+    diameter : float
+        D > 0. Default 1.
+    mass : float
+        m > 0. Default 1.
+    """
 
     rotating = False
 

@@ -143,7 +143,7 @@ def _advance(pa, pb, rx, ry, vx, vy, ca0, sa0, wa, cb0, sb0, wb, t, hi, f2, vmax
                     # every pair's step is solved for: the pairs are independent, so the
                     # square roots and divisions overlap (skipping pairs whose bound is
                     # still positive at the smallest step so far chains them; a few per
-                    # cent, docs/performance.md, session 4)
+                    # cent, docs/performance.md, "Why the engine is built as it is")
                     step = min(step, safe_step(f, fp, f2))
         t += step
     return t, LEFT, n
@@ -411,10 +411,28 @@ def _as_offsets(offsets):
 class FusedDisks(Shape):
     """A rigid union of disks (units: disk diameter D = 1, mass m = 1 by default).
 
-    ``offsets`` (k, 2): body-frame centres of the disks measured from the body's
-    reference point, which is its position, the point it rotates about, and is taken
-    as its centre of mass. ``diameters``: one number or k numbers.
+    Parameters
+    ----------
+    offsets : array_like, shape (k, 2)
+        Body-frame centres of the disks measured from the body's reference point,
+        which is its position, the point it rotates about, and is taken as its centre
+        of mass (D).
+    diameters : float or array_like, shape (k,)
+        One diameter for every disk, or one each (D). Default 1.
+    mass : float
+        Mass of the body (m). Default 1.
+    moment_of_inertia : float, optional
+        About the reference point (m D^2). Default: the uniform lamina, below.
 
+    Raises
+    ------
+    granflow.ParameterError
+        For non-positive diameters or mass, a diameter count that does not match,
+        or (without ``moment_of_inertia``) a union whose centroid is not at the
+        reference point.
+
+    Notes
+    -----
     The default moment of inertia is that of a uniform lamina of mass m filling the
     union, I = (m / A) iint_union (x^2 + y^2) dA, computed exactly by Green's theorem on
     the boundary arcs (``granflow.shapes.disk_union``); for the dumbbell of two disks of
@@ -465,7 +483,23 @@ class FusedDisks(Shape):
     @classmethod
     def dumbbell(cls, aspect, diameter=1.0, mass=1.0):
         """The paper's dumbbell: two disks of diameter D whose centres are L = aspect * D
-        apart, at body-frame offsets (+-L/2, 0). aspect = 0 is a disk (of diameter D)."""
+        apart, at body-frame offsets (+-L/2, 0).
+
+        Parameters
+        ----------
+        aspect : float
+            L/D >= 0; aspect = 0 is a disk (of diameter D).
+        diameter : float
+            D of both disks. Default 1.
+        mass : float
+            Mass of the body. Default 1.
+
+        Returns
+        -------
+        FusedDisks
+            The dumbbell, with the lamina's moment of inertia
+            m (D^2 / 8 + L^2 / 4) for L >= D.
+        """
         aspect = finite("aspect", aspect)
         if aspect < 0.0:
             raise ParameterError(

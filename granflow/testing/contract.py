@@ -125,6 +125,27 @@ def touching_pair(shape_a, shape_b, body_b, angle_a, normal, pair=(0, 0),
     until no other disk pair overlaps (exact construction, see _union_contact_shift).
     Other shapes: a's centre on the ray from b's centre along ``normal``, at the
     outermost zero of the shape's gap (marching plus bisection).
+
+    Parameters
+    ----------
+    shape_a, shape_b : Shape
+    body_b : Body
+        Where b is and how it moves.
+    angle_a : float
+        a's orientation (rad).
+    normal : array_like
+        Unit normal from b into a at the contact.
+    pair : (int, int)
+        Disk of a and disk of b that touch (disk unions). Default (0, 0).
+    velocity_a : array_like
+        a's velocity. Default (0, 0).
+    angular_velocity_a : float
+        a's spin. Default 0.
+
+    Returns
+    -------
+    Body
+        Body a, touching b.
     """
     u = np.asarray(normal, dtype=float)
     u = u / math.hypot(u[0], u[1])
@@ -218,8 +239,29 @@ def check_collision(rule, shape_a, body_a, shape_b, body_b, origin=(0.0, 0.0),
     dE = P . g + 1/2 (|P|^2/m_a + |P|^2/m_b + (ca x P)^2/I_a + (cb x P)^2/I_b).
     Declared law: if ``rule.smooth``, P is along n; if ``rule.normal_restitution(n . g,
     since_a, since_b)`` returns an e (not None), n . g' = -e n . g (to rounding).
-    Returns (body_a', body_b', info) as ``apply_impulse``, with info["dE"] and
-    info["e"] (the declared e, or None) added.
+
+    Parameters
+    ----------
+    rule : CollisionRule
+    shape_a, body_a, shape_b, body_b
+        Two touching bodies (``touching_pair``), approaching at the contact.
+    origin : array_like
+        Point about which angular momentum is checked. Default (0, 0).
+    since_a, since_b : float
+        Time since each body's previous collision, as the kernel receives it.
+        Default inf (none).
+
+    Returns
+    -------
+    body_a, body_b : Body
+        After the collision (as ``apply_impulse``).
+    info : dict
+        ``apply_impulse``'s, with ``"dE"`` and ``"e"`` (the declared e, or None).
+
+    Raises
+    ------
+    AssertionError
+        With the first violation.
     """
     a2, b2, info = apply_impulse(rule, shape_a, body_a, shape_b, body_b, since_a, since_b)
     p0, l0, e0, pm0, lm0 = collision_invariants(shape_a, body_a, shape_b, body_b, origin)
@@ -303,7 +345,23 @@ def _random_since(rng):
 def check_rule_conservation(rule, shape, other_shape=None, examples=200, seed=0):
     """Assert ``check_collision`` (conservation, and the rule's declared law) for
     ``examples`` random contacts of two bodies of ``shape`` (or ``shape`` against
-    ``other_shape``), each with random times since the bodies' previous collisions."""
+    ``other_shape``), each with random times since the bodies' previous collisions.
+
+    Parameters
+    ----------
+    rule : CollisionRule
+    shape : Shape
+    other_shape : Shape, optional
+        Shape of the second body (default ``shape``).
+    examples : int
+        Number of random contacts. Default 200.
+    seed : int
+        Of the random contacts. Default 0.
+
+    Raises
+    ------
+    AssertionError
+        With the first violation."""
     rng = np.random.default_rng(seed)
     other = shape if other_shape is None else other_shape
     for _ in range(examples):
@@ -345,6 +403,19 @@ def restitution_energy_lost(shape, log, e):
 
     From the law n . g' = -e n . g with P = J n: J = (1 + e) |n . g| / K, and the
     energy lost (1 - e^2) (n . g)^2 / (2 K) written with J instead of n . g.
+
+    Parameters
+    ----------
+    shape : Shape
+        The scene's shape.
+    log : CollisionLog
+    e : float or array_like
+        One restitution, or one per collision.
+
+    Returns
+    -------
+    numpy.ndarray
+        The energy each collision must have lost.
     """
     j, k = logged_collision_masses(shape, log)
     e = np.asarray(e, dtype=float)
@@ -364,6 +435,27 @@ def check_logged_restitution(shape, log, e, speed):
     |g| of the collisions: the recorded loss -(P . g + J^2 K / 2) carries roundings of
     a few EPS (J |g| + J^2 K), so the tolerance per collision is
     ROUND (J speed + J^2 K), far below the change a 1 % error in e makes.
+
+    Parameters
+    ----------
+    shape : Shape
+    log : CollisionLog
+        Of a smooth rule.
+    e : float or array_like
+        One restitution, or one per collision (``since_previous`` helps with
+        history-dependent laws).
+    speed : float
+        Bound on the contact velocities |g|.
+
+    Returns
+    -------
+    numpy.ndarray
+        The predicted losses.
+
+    Raises
+    ------
+    AssertionError
+        Naming the first collision whose loss does not match.
     """
     j, k = logged_collision_masses(shape, log)
     law = restitution_energy_lost(shape, log, e)
@@ -384,10 +476,20 @@ def check_logged_restitution(shape, log, e, speed):
 
 
 def since_previous(log, n, last=None):
-    """(since_i, since_j): for every collision of ``log`` the time since body i's (j's)
-    previous collision, in the log or before it (``last``: each of the ``n`` bodies'
-    last collision time before the log, default none: inf), as the engine hands them to
-    a rule's kernel."""
+    """For every collision of ``log`` the time since body i's (j's) previous collision,
+    in the log or before it, as the engine hands them to a rule's kernel.
+
+    Parameters
+    ----------
+    log : CollisionLog
+    n : int
+        Number of bodies.
+    last : array_like, optional
+        Each body's last collision time before the log (default: none, inf).
+
+    Returns
+    -------
+    since_i, since_j : numpy.ndarray"""
     prev = np.full(n, -math.inf) if last is None else np.array(last, dtype=float)
     si = np.empty(len(log))
     sj = np.empty(len(log))
@@ -436,6 +538,24 @@ def brute_force_time_to_contact(shape_a, body_a, shape_b, body_b, t_max, samples
     refined by bisection on gap < 0 to one ulp of time. Returns inf if no sample
     overlaps (an overlap shorter than t_max / samples can be missed). Bodies already
     overlapping at t = 0 give t_first = 0.
+
+    Parameters
+    ----------
+    shape_a, body_a, shape_b, body_b
+        The two bodies and how they move.
+    t_max : float
+        End of the search.
+    samples : int
+        Equally spaced gap samples on [0, t_max]. Default 20001.
+    depth : float
+        Overlap that counts as a crossing. Default 1e-11.
+
+    Returns
+    -------
+    t_first : float
+        First contact time, or inf.
+    min_gap : float
+        Smallest sampled gap.
     """
     ts = np.linspace(0.0, t_max, samples)
     gs = gaps_along(shape_a, body_a, shape_b, body_b, ts)
@@ -468,6 +588,21 @@ def check_shape_contact(shape, examples=100, seed=0, other_shape=None):
     rotating the frame; and bodies rewound by tau from the contact with approaching
     velocities are predicted to touch no later than tau, at a true zero of the gap,
     with no overlap before it (dense sampling).
+
+    Parameters
+    ----------
+    shape : Shape
+    examples : int
+        Number of random contacts. Default 100.
+    seed : int
+        Of the random contacts. Default 0.
+    other_shape : Shape, optional
+        Shape of the second body (default ``shape``).
+
+    Raises
+    ------
+    AssertionError
+        With the first violation.
     """
     rng = np.random.default_rng(seed)
     other = shape if other_shape is None else other_shape

@@ -12,6 +12,17 @@ def find_overlaps(scene, state, tol=None):
     default 1e-9 x the interaction range, 2 bounding radii), through any image.
 
     Uses the engine's cell lists and the shape's ``gap`` kernel, so it is O(N).
+
+    Parameters
+    ----------
+    scene : Scene
+    state : State
+    tol : float, optional
+        Overlap depth (length) below which bodies count as touching.
+
+    Returns
+    -------
+    list of (int, int)
     """
     state = prepared_state(scene, state)
     boundary = scene.boundary
