@@ -14,6 +14,7 @@ from .io import RunFileError, load
 from .integrators import EventDriven, Integrator, Retrospective
 from .rules import CollisionRule, NormalRestitution, TCModel
 from .registry import register
+from .resume import resume
 from .results import Results
 from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
@@ -21,7 +22,7 @@ from .simulation import Simulation
 from .state import State
 from . import equilibration, io, observables, statistics, testing
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
@@ -29,5 +30,5 @@ __all__ = [
     "NoSteadyStateWarning", "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
     "Retrospective",
     "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "equilibration",
-    "initial_state", "io", "load", "observables", "register", "statistics", "testing", "time_to_contact",
+    "initial_state", "io", "load", "resume", "observables", "register", "statistics", "testing", "time_to_contact",
 ]

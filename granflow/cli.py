@@ -27,10 +27,24 @@ import sys
 import time
 import warnings
 
-from .config import DEFAULTS
+from . import config, plots
+from .bench import add_arguments as add_bench_arguments, main as bench_main
+from .boundaries import Periodic
+from .codegen import cache_dir
 from .errors import GranflowError, ParameterError
+from .initial import initial_state
+from .integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
+from .io import load
+from .io.layout import loads
+from .io.read import open_run, scene_of
+from .resume import resume
+from .rules import NormalRestitution
+from .run import CHECKPOINT_EVERY, RunSettings, check_new_file
+from .scene import Scene
+from .simulation import Simulation
+from .testing import find_overlaps
 
-DEFAULT_SCENE = dict(DEFAULTS)   # the built-in scene
+DEFAULT_SCENE = dict(config.DEFAULTS)   # the built-in scene
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141           # 128 + SIGPIPE, as a shell reports a tool stopped by it
@@ -50,49 +64,15 @@ class _Parser(argparse.ArgumentParser):
         raise _Usage(f"{message} (see {self.prog} --help)")
 
 
-def _default(key):
-    value = DEFAULTS[key]
-    return f"{value:g}" if isinstance(value, float) else str(value)
-
-
 def _run_arguments(p):
+    """The flags of ``granflow run``: one per ``config.RUN_KEYS`` entry, then the
+    command's own."""
     p.add_argument("scene", nargs="?",
                    help="scene TOML file with the keys of these flags (docs/scene.toml); "
                         "flags given here override it")
-    p.add_argument("--shape", choices=("disk", "dumbbell"),
-                   help=f"body shape (default {_default('shape')})")
-    p.add_argument("--aspect", type=float, metavar="L/D",
-                   help="dumbbells only: distance of the two disk centres over the disk "
-                        f"diameter (default {_default('aspect')})")
-    p.add_argument("--area-fraction", type=float, metavar="PHI",
-                   help="N times the body area over the box area, in (0, 1) (default "
-                        f"{_default('area_fraction')})")
-    p.add_argument("--restitution", type=float, metavar="E",
-                   help="normal coefficient of restitution, in (0, 1] (default "
-                        f"{_default('restitution')})")
-    p.add_argument("--shear-rate", type=float, metavar="RATE",
-                   help="Lees-Edwards shear rate in 1/time; 0 for a periodic box without "
-                        f"shear (default {_default('shear_rate')})")
-    p.add_argument("--n", type=int, help=f"number of bodies (default {_default('n')})")
-    p.add_argument("--strain", type=float,
-                   help="strain to measure after equilibration (time x shear rate, or "
-                        "time without shear); the most with --target-error (default "
-                        f"{_default('strain')})")
-    p.add_argument("--equilibrate", metavar="auto|STRAIN",
-                   help="auto: run until a steady state is detected; or a strain to run "
-                        f"before measuring (default {_default('equilibrate')})")
-    p.add_argument("--sample-every", type=float, metavar="STRAIN",
-                   help=f"strain between samples (default {_default('sample_every')})")
-    p.add_argument("--seed", type=int,
-                   help=f"seed of the initial state, an integer >= 0 (default "
-                        f"{_default('seed')})")
-    p.add_argument("--out", metavar="FILE",
-                   help="HDF5 run file to write; an existing file is never overwritten "
-                        "(default: none, nothing is written)")
-    p.add_argument("--target-error", metavar="NAME=ERROR,...",
-                   help="stop once these standard errors are reached, e.g. "
-                        "S=0.005,T=0.01: relative for results with units such as T, "
-                        "absolute for dimensionless ones such as S (default: none)")
+    for key in config.RUN_KEYS:
+        p.add_argument(key.flag, type=key.kind, metavar=key.metavar, choices=key.choices,
+                       help=f"{key.help} (default {key.shown_default()})")
     p.add_argument("--resume", action="store_true",
                    help="continue the run in the --out file (or finish a killed one)")
     p.add_argument("--no-progress", action="store_true",
@@ -100,9 +80,9 @@ def _run_arguments(p):
 
 
 def _given(args):
-    keys = ("shape", "aspect", "area_fraction", "restitution", "shear_rate", "n",
-            "strain", "equilibrate", "sample_every", "seed", "out", "target_error")
-    return {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
+    """The run keys given as flags."""
+    return {key.name: getattr(args, key.name) for key in config.RUN_KEYS
+            if getattr(args, key.name) is not None}
 
 
 def _check_out(path):
@@ -160,8 +140,6 @@ def _gb(nbytes):
 def _check_memory(scene, n, area_fraction, strain, sample_every):
     """ParameterError if the estimated memory of a run (``config.memory_needed``)
     exceeds what is available."""
-    from . import config
-
     need = config.memory_needed(scene, n, area_fraction, strain, sample_every)
     have = available_memory()
     if have is None or need <= have:
@@ -183,11 +161,6 @@ def loops_cached(scene, n, melt):
     ``scene`` with ``n`` bodies uses (with and without a collision log, and with
     ``melt`` the elastic periodic loop that initial_state melts rotating shapes with);
     None if this numba does not say. Importing the loops compiles nothing."""
-    from .boundaries import Periodic
-    from .integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
-    from .rules import NormalRestitution
-    from .scene import Scene
-
     prefetch = n >= PREFETCH_MIN_BODIES
     wanted = [(scene, False), (scene, True)]
     if melt and type(scene.shape).rotating:
@@ -207,8 +180,6 @@ def _compile_notice(scene, n, melt, progress):
     """Say on stderr that a cold start compiles (only with progress on)."""
     if not progress:
         return
-    from .codegen import cache_dir
-
     cached = loops_cached(scene, n, melt)
     if cached is not True:
         notice = COMPILE_NOTICE if cached is False else COMPILE_NOTICE_UNSURE
@@ -216,10 +187,6 @@ def _compile_notice(scene, n, melt, progress):
 
 
 def _run(args):
-    import granflow as gf
-    from . import config
-    from .run import CHECKPOINT_EVERY, RunSettings, check_new_file
-
     given = config.read_toml(args.scene) if args.scene else {}
     given.update(_given(args))
     cfg = config.merged(given)
@@ -229,9 +196,6 @@ def _run(args):
         if not cfg["out"]:
             raise ParameterError("--resume needs --out (or out in the scene file): the "
                                  "run file to continue")
-        from .io.layout import loads
-        from .io.read import open_run, scene_of
-
         _check_run_file(cfg["out"])
         with open_run(cfg["out"]) as f:
             scene = scene_of(f)
@@ -245,7 +209,7 @@ def _run(args):
         print(f"scene: {config.describe(scene, n, phi)} (continuing {cfg['out']})",
               flush=True)
         _compile_notice(scene, n, False, progress)
-        sim = gf.load(cfg["out"]).simulation()
+        sim = resume(cfg["out"])
         start = time.perf_counter()
         sim.run(strain=strain, target_error=cfg["target_error"], progress=progress)
     else:
@@ -260,8 +224,8 @@ def _run(args):
         line = config.describe(scene, cfg["n"], cfg["area_fraction"], cfg["seed"])
         print(f"scene: {line}", flush=True)
         _compile_notice(scene, cfg["n"], True, progress)
-        state = gf.initial_state(scene, cfg["n"], cfg["area_fraction"], seed=cfg["seed"])
-        sim = gf.Simulation(scene, state)
+        state = initial_state(scene, cfg["n"], cfg["area_fraction"], seed=cfg["seed"])
+        sim = Simulation(scene, state)
         for record in (False, True):      # loads (or compiles) both loops
             sim.advance(0.0, record=record)
         start = time.perf_counter()
@@ -283,7 +247,7 @@ def _run(args):
     print("mean translational kinetic energy per body (lab frame, so it includes the mean "
           f"shear flow; T is the fluctuation part): {trans / final.n:.6g}")
     print(f"mean rotational kinetic energy per body: {rot / final.n:.6g}")
-    print(f"overlapping pairs at the end: {len(gf.testing.find_overlaps(scene, final))}")
+    print(f"overlapping pairs at the end: {len(find_overlaps(scene, final))}")
     print()
     print(results.table())
     if cfg["out"]:
@@ -335,11 +299,6 @@ def _status(path, info, settings):
 
 
 def _summary(args):
-    from . import config
-    from .io import load
-    from .io.layout import loads
-    from .io.read import open_run, scene_of
-
     _check_run_file(args.file)
     with open_run(args.file) as f:
         scene = scene_of(f)
@@ -369,8 +328,6 @@ def _summary(args):
 
 
 def _plot(args):
-    from . import plots
-
     _check_run_file(args.file)
     folder = os.path.dirname(os.path.abspath(args.output))
     if not os.path.isdir(folder):
@@ -383,8 +340,6 @@ def _plot(args):
 
 
 def _bench(args):
-    from .bench import main as bench_main
-
     return bench_main(args)
 
 
@@ -432,11 +387,9 @@ def _parser():
         p.add_argument("-o", "--output", default=f"{name}.png",
                        help=f"image file; its suffix sets the format (default {name}.png)")
         subs.append(p)
-    from .bench import add_arguments
-
     b = sub.add_parser("bench", help="speed and accuracy benchmarks",
                        description="Speed and accuracy benchmarks of the engine.")
-    add_arguments(b)
+    add_bench_arguments(b)
     subs.append(b)
     for p in subs:
         _plugin_argument(p, "plugin_after")

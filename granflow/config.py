@@ -1,21 +1,10 @@
 """Run configurations: the keys of ``granflow run`` flags and of a scene TOML file.
 
-Keys (TOML names; the flags spell ``_`` as ``-``), defaults = the built-in scene:
-
-=============== =========== ==================================================================
-shape           "dumbbell"  "dumbbell" (two fused disks) or "disk"
-aspect          1.0         L/D of the dumbbell (dumbbells only: refused for disks)
-n               216         number of bodies
-area_fraction   0.5         N A_body / box area
-restitution     0.8         normal coefficient of restitution e, in (0, 1]
-shear_rate      1.0         Lees-Edwards shear rate (1 / tau), 1e-6 to 1e6; 0 = periodic box
-strain          20.0        strain to measure (time x shear rate; time if unsheared)
-equilibrate     "auto"      "auto" or a strain run before measuring
-sample_every    0.1         strain between samples
-seed            1           seed of the initial state, an integer >= 0
-out             (none)      HDF5 run file to write (its folder must exist)
-target_error    (none)      "S=0.005,T=0.01" or a TOML table {S = 0.005, T = 0.01}
-=============== =========== ==================================================================
+``RUN_KEYS`` describes every key once (name, default, type, help with units); the
+command-line flags (``granflow.cli``; a flag spells ``_`` as ``-``), the checks of a
+scene file (``read_toml``, ``merged``) and ``docs/scene.toml`` (``scene_toml()``,
+checked by the tests) all come from it. The defaults are the built-in scene: 216
+dumbbells L/D 1 at area fraction 0.5, e 0.8, Lees-Edwards shear rate 1.
 
 ``describe`` turns a scene into the one line the command line prints, and
 ``memory_needed`` estimates the memory a new run takes, so that ``granflow run`` can
@@ -24,15 +13,76 @@ refuse a run that would not fit before it allocates anything.
 
 import math
 import os
+import textwrap
 import tomllib
 
-from .errors import ParameterError
+import attrs
 
-DEFAULTS = {"shape": "dumbbell", "aspect": 1.0, "n": 216, "area_fraction": 0.5,
-            "restitution": 0.8, "shear_rate": 1.0, "strain": 20.0, "equilibrate": "auto",
-            "sample_every": 0.1, "seed": 1, "out": None, "target_error": None}
-SCENE_KEYS = ("shape", "aspect", "n", "area_fraction", "restitution", "shear_rate")
+from .boundaries import LeesEdwards, Periodic
+from .errors import ParameterError
+from .integrators.event_driven import cell_capacity, cell_geometry
+from .rules import NormalRestitution
+from .scene import Scene
+from .shapes import Disk, FusedDisks
+
 SHAPES = ("dumbbell", "disk")
+
+
+@attrs.frozen
+class RunKey:
+    """One key of a run configuration: its ``name`` (TOML; the flag is ``--name`` with
+    ``-`` for ``_``), ``default`` (None: unset), ``kind`` (float, int or str: what the
+    flag parses; ``merged`` checks the value), ``help`` (one line, with units),
+    ``metavar`` and ``choices`` of the flag, and whether it describes the ``scene``
+    (the bodies and their box) rather than the run."""
+
+    name: str
+    default: object
+    kind: type
+    help: str
+    metavar: str = None
+    choices: tuple = None
+    scene: bool = False
+
+    @property
+    def flag(self):
+        return "--" + self.name.replace("_", "-")
+
+    def shown_default(self):
+        """The default as the help and docs show it."""
+        if self.default is None:
+            return "none"
+        return f"{self.default:g}" if isinstance(self.default, float) else str(self.default)
+
+
+RUN_KEYS = (
+    RunKey("shape", "dumbbell", str, "body shape: dumbbell (two fused disks) or disk",
+           choices=SHAPES, scene=True),
+    RunKey("aspect", 1.0, float, "dumbbells only: distance of the two disk centres over "
+           "the disk diameter, L/D", metavar="L/D", scene=True),
+    RunKey("n", 216, int, "number of bodies", scene=True),
+    RunKey("area_fraction", 0.5, float, "N times the body area over the box area, in "
+           "(0, 1)", metavar="PHI", scene=True),
+    RunKey("restitution", 0.8, float, "normal coefficient of restitution e, in (0, 1]",
+           metavar="E", scene=True),
+    RunKey("shear_rate", 1.0, float, "Lees-Edwards shear rate in 1/time, magnitude 1e-6 "
+           "to 1e6; 0 for a periodic box without shear (strain is then time)",
+           metavar="RATE", scene=True),
+    RunKey("strain", 20.0, float, "strain to measure after equilibration (time x shear "
+           "rate, or time without shear); the most with target_error"),
+    RunKey("equilibrate", "auto", str, "auto: run until a steady state is detected; or a "
+           "strain to run before measuring", metavar="auto|STRAIN"),
+    RunKey("sample_every", 0.1, float, "strain between samples", metavar="STRAIN"),
+    RunKey("seed", 1, int, "seed of the initial state, an integer >= 0"),
+    RunKey("out", None, str, "HDF5 run file to write (its folder must exist); an "
+           "existing file is never overwritten; none: nothing is written", metavar="FILE"),
+    RunKey("target_error", None, str, "stop once these standard errors are reached, e.g. "
+           "S=0.005,T=0.01 (in TOML a table {S = 0.005, T = 0.01}): relative for results "
+           "with units such as T, absolute for dimensionless ones such as S",
+           metavar="NAME=ERROR,..."),
+)
+DEFAULTS = {key.name: key.default for key in RUN_KEYS}
+SCENE_KEYS = tuple(key.name for key in RUN_KEYS if key.scene)
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
 # Memory of a run (peak resident set on Linux, granflow 0.1.0, numba 0.68, over the
@@ -124,11 +174,9 @@ def merged(*layers):
     if cfg["shape"] not in SHAPES:
         raise ParameterError(f"shape must be one of {', '.join(SHAPES)}, got "
                              f"{cfg['shape']!r}")
-    for key in ("aspect", "area_fraction", "restitution", "shear_rate", "strain",
-                "sample_every"):
-        cfg[key] = _number(key, cfg[key])
-    for key in ("n", "seed"):
-        cfg[key] = _number(key, cfg[key], int)
+    for key in RUN_KEYS:
+        if key.kind is not str:
+            cfg[key.name] = _number(key.name, cfg[key.name], key.kind)
     if not 0.0 < cfg["area_fraction"] < 1.0:
         raise ParameterError(f"area_fraction must be in (0, 1), got "
                              f"{cfg['area_fraction']!r}")
@@ -163,11 +211,6 @@ def merged(*layers):
 
 def build_scene(cfg):
     """The Scene of a configuration (``shear_rate`` 0: a periodic box)."""
-    from .boundaries import LeesEdwards, Periodic
-    from .rules import NormalRestitution
-    from .scene import Scene
-    from .shapes import Disk, FusedDisks
-
     shape = Disk() if cfg["shape"] == "disk" else FusedDisks.dumbbell(cfg["aspect"])
     boundary = LeesEdwards(cfg["shear_rate"]) if cfg["shear_rate"] else Periodic()
     return Scene(shape, NormalRestitution(cfg["restitution"]), boundary)
@@ -206,8 +249,6 @@ def _component(d):
 
 
 def _shape_text(shape, n):
-    from .shapes import Disk, FusedDisks
-
     if isinstance(shape, Disk):
         size = "" if shape.diameter == 1.0 else f" of diameter {_g(shape.diameter)}"
         return f"{n} disks{size}"
@@ -250,8 +291,6 @@ def memory_needed(scene, n, area_fraction, strain, sample_every):
     ``area_fraction`` measuring ``strain`` every ``sample_every`` (see MEMORY_*); inf
     for a run with no finite number of samples. Raises ParameterError for a box the
     engines cannot run (too few bodies for their size)."""
-    from .integrators.event_driven import cell_capacity, cell_geometry
-
     side = math.sqrt(n * scene.shape.area / area_fraction)
     geo = cell_geometry(scene.shape, scene.boundary, (side, side))
     cells = float(geo[2]) * float(geo[3])
@@ -261,3 +300,21 @@ def memory_needed(scene, n, area_fraction, strain, sample_every):
         return math.inf
     return (MEMORY_BASE + MEMORY_PER_BODY * n + 8.0 * (capacity + 1) * cells
             + samples * (MEMORY_PER_SAMPLE + MEMORY_PER_SAMPLE_BODY * n))
+
+
+def scene_toml():
+    """The text of ``docs/scene.toml``: every key of ``RUN_KEYS`` at its default, with
+    its help as a comment (unset keys commented out)."""
+    lines = ["# A granflow scene: `granflow run docs/scene.toml` (flags on the command line",
+             "# override these keys). These are the built-in defaults: the paper's scene of",
+             "# figure 2. Every key, its default and meaning (granflow.config.RUN_KEYS):", ""]
+    for key in RUN_KEYS:
+        lines += ["# " + part for part in textwrap.wrap(f"{key.name}: {key.help}", 86)]
+        if key.default is None:
+            example = {"out": '"run.h5"', "target_error": "{ S = 0.005, T = 0.01 }"}
+            lines += [f"# {key.name} = {example.get(key.name, '...')}"]
+        else:
+            value = f'"{key.default}"' if isinstance(key.default, str) else \
+                repr(key.default)
+            lines += [f"{key.name} = {value}"]
+    return "\n".join(lines) + "\n"

@@ -92,5 +92,42 @@ def verdict(eq_T, eq_S, strain, sample_every):
     return None, math.nan, ""
 
 
-__all__ = ["EQUILIBRATE_CAP", "EQUILIBRATE_CHUNK", "EQUILIBRATE_MIN", "probe",
-           "steady_state_possible", "verdict"]
+def equilibrate_piece(sim, settings, progress, rate):
+    """Run one piece of a run's equilibration on ``sim`` and record it in
+    ``progress`` (a ``granflow.run.RunProgress``); True once the measurement should
+    begin.
+
+    ``settings.equilibrate`` "auto": ``EQUILIBRATE_CHUNK`` strain of probes, one every
+    ``settings.sample_every``, then the ``verdict`` (a scene with no steady state begins
+    measuring at once, ``progress.steady_note`` says why); a strain: that strain in
+    pieces of at most ``EQUILIBRATE_CHUNK``. ``rate``: strain per unit time.
+    """
+    p = progress
+    if settings.equilibrate == "auto":
+        possible, why = steady_state_possible(sim.scene)
+        if not possible:
+            p.steady, p.steady_note = False, why
+            return True
+        per = max(1, int(round(EQUILIBRATE_CHUNK / settings.sample_every)))
+        dt = settings.sample_every / rate
+        for _ in range(per):
+            sim.advance(dt, record=False)
+            t, order = probe(sim.state, sim.scene)
+            p.eq_T.append(t)
+            p.eq_S.append(order)
+        p.eq_chunks += 1
+        p.eq_strain = len(p.eq_T) * settings.sample_every
+        p.steady, p.steady_from, p.steady_note = verdict(
+            p.eq_T, p.eq_S, p.eq_strain, settings.sample_every)
+        return p.steady is not None
+    pieces = int(math.ceil(settings.equilibrate / EQUILIBRATE_CHUNK))
+    if p.eq_chunks >= pieces:
+        return True
+    sim.advance(settings.equilibrate / pieces / rate, record=False)
+    p.eq_chunks += 1
+    p.eq_strain = p.eq_chunks * settings.equilibrate / pieces
+    return False
+
+
+__all__ = ["EQUILIBRATE_CAP", "EQUILIBRATE_CHUNK", "EQUILIBRATE_MIN",
+           "equilibrate_piece", "probe", "steady_state_possible", "verdict"]

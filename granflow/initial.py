@@ -25,8 +25,10 @@ from ._validate import finite, non_negative
 from .boundaries import Periodic
 from .contact import pair_functions
 from .errors import ParameterError
+from .integrators.event_driven import cell_geometry
 from .rules import NormalRestitution
 from .scene import Scene
+from .simulation import Simulation
 from .state import State
 
 MIN_GAP = 1e-6  # lattice bodies are at least this far apart (length)
@@ -127,8 +129,6 @@ def initial_state(scene, n, area_fraction, seed=None, melt=None):
     rotating = type(shape).rotating
     melt = (2.0 if rotating else 0.0) if melt is None else non_negative("melt", melt)
     side = math.sqrt(n * shape.area / phi)
-    from .integrators.event_driven import cell_geometry  # late import, as Simulation below
-
     cell_geometry(shape, scene.boundary, (side, side))  # refuses a box the engines cannot run
     lattice = _lattice(shape, int(n), side)
     if lattice is None:
@@ -146,8 +146,6 @@ def initial_state(scene, n, area_fraction, seed=None, melt=None):
     pos[:, 0] %= side
     state = State(pos, np.zeros((n, 2)), np.zeros(n), np.zeros(n), [side, side])
     if rotating and melt > 0.0:
-        from .simulation import Simulation  # late import: simulation builds on this module
-
         melt_scene = Scene(shape, NormalRestitution(1.0), Periodic())
         _thermal_velocities(melt_scene, state, rng)
         sim = Simulation(melt_scene, state)

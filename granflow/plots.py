@@ -26,7 +26,10 @@ import os
 
 import numpy as np
 
+from .config import describe
 from .errors import GranflowError
+from .io import load
+from .io.read import stored_state
 
 TEMPERATURE = "m D$^2$/$\\tau^2$"
 STRESS = "m/$\\tau^2$"
@@ -69,8 +72,6 @@ def _save(fig, out):
 
 
 def _scene_title(scene, state):
-    from .config import describe
-
     phi = state.n * scene.shape.area / float(np.prod(state.box))
     return describe(scene, state.n, phi)
 
@@ -83,9 +84,6 @@ def _clock(scene):
 
 def snapshot(path, out=None):
     """The stored state of the run file ``path``, drawn to scale (a Figure)."""
-    from .io import load
-    from .io.read import stored_state
-
     figure = _matplotlib()
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle, Rectangle
@@ -142,9 +140,6 @@ def snapshot(path, out=None):
 def profiles(path, out=None):
     """The profiles of the run file ``path`` across the channel (figure 3), one panel
     per quantity (a Figure)."""
-    from .io import load
-    from .io.read import stored_state
-
     figure = _matplotlib()
     results = load(path)
     prof = results.profiles

@@ -1,10 +1,12 @@
-"""Plugin components by type name: what ``from_dict`` rebuilds besides the built-ins.
+"""Components by type name: how a run file's components are rebuilt.
 
 A component's ``to_dict()`` names its type, ``{"type": <class name>, ...}``; reading a
-run file rebuilds every component from that dict with the ``from_dict`` of its kind
-(``granflow.shapes``, ``granflow.rules``, ``granflow.boundaries``,
-``granflow.observables``), which knows the built-ins and asks this registry for any
-other type. A plugin makes its classes known in either of two ways:
+run file rebuilds every component from that dict with ``rebuild(kind, data)`` (also
+``granflow.shapes.from_dict``, ``granflow.rules.from_dict``,
+``granflow.boundaries.from_dict``, ``granflow.observables.from_dict``). A component's
+kind ("shape", "rule", "boundary", "observable") is the ``component_kind`` of the base
+class it subclasses. The built-in classes are registered by their packages; a plugin
+makes its classes known in either of two ways:
 
 - ``granflow.register(cls)`` when its module is imported (it returns ``cls``, so it
   also works as a class decorator);
@@ -28,24 +30,15 @@ _CLASSES = {}  # (kind, class name) -> class
 _ENTRY_POINTS = {"loaded": False, "failed": []}
 
 
-def _bases():
-    """kind -> abstract base class (imported late: the component packages import this
-    module)."""
-    from .boundaries.base import Boundary
-    from .observables.base import Observable
-    from .rules.base import CollisionRule
-    from .shapes.base import Shape
-
-    return {"shape": Shape, "rule": CollisionRule, "boundary": Boundary,
-            "observable": Observable}
+KINDS = ("shape", "rule", "boundary", "observable")
 
 
 def kind_of(cls):
-    """"shape", "rule", "boundary" or "observable": which base ``cls`` subclasses."""
-    if inspect.isclass(cls):
-        for kind, base in _bases().items():
-            if issubclass(cls, base):
-                return kind
+    """"shape", "rule", "boundary" or "observable": the ``component_kind`` of the base
+    class (Shape, CollisionRule, Boundary, Observable) that ``cls`` subclasses."""
+    kind = getattr(cls, "component_kind", None) if inspect.isclass(cls) else None
+    if kind in KINDS:
+        return kind
     raise ParameterError(
         f"{cls!r} is not a granflow component class: register subclasses of "
         "granflow.Shape, CollisionRule, Boundary or observables.Observable")
@@ -105,9 +98,13 @@ def _load_entry_points():
             _ENTRY_POINTS["failed"].append(f"{point.name} = {point.value} ({exc!r})")
 
 
-def rebuild(kind, data, builtin):
-    """The registered ``kind`` component described by ``data`` (``to_dict()`` output of a
-    type that is not built in; ``builtin``: the built-in type names, for the error)."""
+def rebuild(kind, data):
+    """The ``kind`` component described by ``data`` (``to_dict()`` output), of a
+    registered class: by its classmethod ``from_dict(data)`` if it has one, else by
+    ``cls(**params)``; ParameterError naming the known types otherwise."""
+    if not isinstance(data, dict):
+        raise ParameterError(f"a {kind} description must be a dict with a 'type', got "
+                             f"{data!r}")
     name = data.get("type")
     cls = _CLASSES.get((kind, name))
     if cls is None:
@@ -115,8 +112,10 @@ def rebuild(kind, data, builtin):
         cls = _CLASSES.get((kind, name))
     if cls is None:
         failed = _ENTRY_POINTS["failed"]
+        builtin = sorted(n for (k, n), c in _CLASSES.items()
+                         if k == kind and c.__module__.startswith("granflow."))
         raise ParameterError(
-            f"unknown {kind} type {name!r}: the built-in ones are {sorted(builtin)}. A "
+            f"unknown {kind} type {name!r}: the built-in ones are {builtin}. A "
             "plugin's types are known once its module is imported (it calls "
             "granflow.register) or, installed, through an entry point in the group "
             f"{ENTRY_POINT_GROUP!r}; on the command line `granflow --plugin MODULE` "
@@ -129,4 +128,4 @@ def rebuild(kind, data, builtin):
     return cls(**{key: value for key, value in data.items() if key != "type"})
 
 
-__all__ = ["ENTRY_POINT_GROUP", "kind_of", "rebuild", "register"]
+__all__ = ["ENTRY_POINT_GROUP", "KINDS", "kind_of", "rebuild", "register"]

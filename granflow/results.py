@@ -21,6 +21,7 @@ from types import MappingProxyType
 import numpy as np
 
 from .errors import GranflowError
+from .observables import collect
 
 #: public name -> (observable name, its result key, description)
 NAMES = {
@@ -136,8 +137,6 @@ class Results(Mapping):
     def from_observables(cls, observables, info, cut="auto", path=None):
         """Results of started ``observables`` with one common steady-state cut (the
         largest MSER cut of all, as ``granflow.observables.collect``)."""
-        from .observables import collect
-
         sampled = [o for o in observables if o.n_samples > 0]
         if isinstance(cut, str):
             cut = max([o.resolve_cut(cut) for o in sampled] or [0])
@@ -228,16 +227,6 @@ class Results(Mapping):
             text = f"{value:.6g}" if isinstance(value, float) else value
             lines.append(f"{key:<22} {text}")
         return "\n".join(lines)
-
-    def simulation(self):
-        """A ``Simulation`` continuing the run from the checkpoint of ``path`` (its
-        ``run()`` without arguments finishes an interrupted run)."""
-        if self.path is None:
-            raise GranflowError("these results belong to no file: run with out=... and "
-                                "use granflow.load(path).simulation()")
-        from .io import read_simulation
-
-        return read_simulation(self.path)
 
 
 def _num(x):

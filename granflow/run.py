@@ -18,15 +18,17 @@ A run has two phases.
    fed one interval of ``sample_every`` at a time (the protocol of
    ``granflow.observables.base``), up to ``strain``. With ``target_error`` (result
    name -> standard error) the run checks every ``TARGET_CHECK`` samples and stops as
-   soon as every named error is reached (``target_status``): relative to the value for
+   soon as every named error is reached (``granflow.stopping``): relative to the value for
    results with units (T, p, nu, ...), absolute for dimensionless ones (S, theta_p,
    ratios), and only where the error can be trusted (the blocking found its plateau and
    the series does not trend, ``Estimate.trusted``). Whether the target or the strain
    ended the run is ``info["stopped_by"]``; which target is not met, and why, is
    ``info["target_unmet"]``. The progress line shows the same test.
 
-With ``out`` the whole run file (``granflow.io``) is rewritten atomically at the
-start, every ``checkpoint_every`` wall-clock seconds and at the end. Every decision
+A run is given its output (``granflow.io.RunFile`` for ``out=path``, or any object
+with the same ``path`` and ``write(record)``): the run hands it a ``RunRecord`` of
+everything a run file holds, at the start, every ``checkpoint_every`` wall-clock
+seconds and at the end; the output never reaches into the run. Every decision
 above depends on sample counts only, never on the wall clock, so a run continued from
 any checkpoint is bit for bit the run that was never stopped.
 """
@@ -42,9 +44,11 @@ from . import equilibration
 from ._validate import non_negative, positive
 from .equilibration import EQUILIBRATE_CAP, EQUILIBRATE_CHUNK, EQUILIBRATE_MIN
 from .errors import NoSteadyStateWarning, ParameterError
+from .observables import paper
 from .observables.driver import observe_interval
 from .progress import ProgressBar
-from .results import BUILTIN_OBSERVABLES, NAMES, Results, locate, measurable, names_of
+from .results import BUILTIN_OBSERVABLES, NAMES, Results, measurable, names_of
+from .stopping import estimates_so_far, target_status, units_of
 
 TARGET_CHECK = 16         # samples between target-error checks
 CHECKPOINT_EVERY = 30.0   # default wall-clock seconds between writes of the run file
@@ -129,41 +133,31 @@ class RunProgress:
         return attrs.asdict(self)
 
 
-def target_status(targets, estimates, units):
-    """name -> "" if the target error of that result is reached, else why not.
-
-    ``targets``: name -> error; ``estimates``: name -> ``Estimate``; ``units``: name ->
-    units ("1" = dimensionless: the error is absolute, else relative to the value).
+@attrs.frozen
+class RunRecord:
+    """What a run's output receives at a checkpoint: the ``scene``, the
+    ``integrator``'s ``to_dict()``, the (started) ``observables``, the ``settings`` and
+    ``progress``, the run counters ``info``, the synchronised ``state``, the engine's
+    ``checkpoint()`` arrays, and the ``results`` so far (None before the first sample).
     """
-    out = {}
-    for name, goal in targets.items():
-        est = estimates.get(name)
-        if est is None:
-            out[name] = "not measured yet"
-            continue
-        err, value = float(est.error), float(est.value)
-        relative = units[name] != "1"
-        have = err / abs(value) if relative and value != 0.0 else err
-        text = f"{100 * have:.2g}%" if relative else f"{have:.2g}"
-        want = f"{100 * goal:.2g}%" if relative else f"{goal:.2g}"
-        if not (math.isfinite(err) and math.isfinite(value)):
-            out[name] = "no finite estimate yet"
-        elif est.trending:
-            out[name] = f"error {text}, but the series is still drifting (no steady value)"
-        elif not est.converged:
-            out[name] = (f"error {text} is a lower bound: the blocking found no plateau "
-                         "(the run is short for its correlation time)")
-        elif have > goal:
-            out[name] = f"error {text} > target {want}"
-        else:
-            out[name] = ""
-    return out
+
+    scene: object
+    integrator: dict
+    observables: list
+    settings: RunSettings
+    progress: RunProgress
+    info: dict
+    state: object
+    checkpoint: dict
+    results: object = None
 
 
 class Run:
-    """One run of a ``Simulation``: its observables, settings, progress and file."""
+    """One run of a ``Simulation``: its observables, settings, progress and output
+    (None: no file; else an object with ``path`` and ``write(RunRecord)``, such as
+    ``granflow.io.RunFile``)."""
 
-    def __init__(self, simulation, observables, settings, progress=None, out=None):
+    def __init__(self, simulation, observables, settings, progress=None, output=None):
         names = [o.name for o in observables]
         if len(set(names)) != len(names):
             raise ParameterError(f"observables must have distinct names, got {names}")
@@ -180,7 +174,7 @@ class Run:
         self.observables = list(observables)
         self.settings = settings
         self.progress = RunProgress() if progress is None else progress
-        self.out = None if out is None else os.fspath(out)
+        self.output = output
         self._check_targets()
         self.results = None
 
@@ -192,10 +186,16 @@ class Run:
                                      "not measure; it measures: "
                                      f"{', '.join(names_of(self.observables))}")
 
+    @property
+    def out(self):
+        """The path of the run's output file, or None."""
+        return None if self.output is None else self.output.path
+
     def extend(self, strain=None, equilibrate=None, sample_every=None, target_error=None,
-               checkpoint_every=None, out=None):
-        """Continue this run with a longer ``strain`` or another ``target_error``;
-        equilibrate and sample_every cannot change once set."""
+               checkpoint_every=None, output=None):
+        """Continue this run with a longer ``strain`` or another ``target_error``
+        (``output``: write to this output from now on); equilibrate and sample_every
+        cannot change once set."""
         s = self.settings
         for name, new in (("equilibrate", equilibrate), ("sample_every", sample_every)):
             old = getattr(s, name)
@@ -215,8 +215,8 @@ class Run:
             self._check_targets()
         if checkpoint_every is not None:
             s.checkpoint_every = positive("checkpoint_every", checkpoint_every)
-        if out is not None and os.fspath(out) != self.out:
-            self.out = os.fspath(out)
+        if output is not None:
+            self.output = output
         if self.progress.phase == "done":
             self.progress.phase = "measure"
 
@@ -256,36 +256,12 @@ class Run:
         return self._wall0 + (time.monotonic() - self._session)
 
     def _equilibrate_piece(self):
-        s, p, sim = self.settings, self.progress, self.simulation
-        if s.equilibrate == "auto":
-            possible, why = equilibration.steady_state_possible(sim.scene)
-            if not possible:
-                p.steady, p.steady_note = False, why
-                self._begin_measurement()
-                return
-            per = max(1, int(round(EQUILIBRATE_CHUNK / s.sample_every)))
-            dt = s.sample_every / self.rate
-            for _ in range(per):
-                sim.advance(dt, record=False)
-                t, order = equilibration.probe(sim.state, sim.scene)
-                p.eq_T.append(t)
-                p.eq_S.append(order)
-            p.eq_chunks += 1
-            p.eq_strain = len(p.eq_T) * s.sample_every
-            p.steady, p.steady_from, p.steady_note = equilibration.verdict(
-                p.eq_T, p.eq_S, p.eq_strain, s.sample_every)
-            self._show("equilibrating", p.eq_strain, None)
-            if p.steady is not None:
-                self._begin_measurement()
+        s, p = self.settings, self.progress
+        if equilibration.equilibrate_piece(self.simulation, s, p, self.rate):
+            self._begin_measurement()
         else:
-            pieces = int(math.ceil(s.equilibrate / EQUILIBRATE_CHUNK))
-            if p.eq_chunks < pieces:
-                sim.advance(s.equilibrate / pieces / self.rate, record=False)
-                p.eq_chunks += 1
-                p.eq_strain = p.eq_chunks * s.equilibrate / pieces
-                self._show("equilibrating", p.eq_strain, s.equilibrate)
-            else:
-                self._begin_measurement()
+            self._show("equilibrating", p.eq_strain,
+                       None if s.equilibrate == "auto" else s.equilibrate)
 
     def _begin_measurement(self):
         sim, p = self.simulation, self.progress
@@ -313,39 +289,17 @@ class Run:
         p.phase = "done"
 
     # -- targets, progress, results -----------------------------------------------------
-    def _cut(self):
-        return max([o.resolve_cut("auto") for o in self.observables if o.n_samples]
-                   or [0])
-
-    def current(self, names, cut=None):
-        """name -> Estimate of the named results from the samples so far (only their
-        observables are evaluated), with the common cut of the final results."""
-        cut = self._cut() if cut is None else cut
-        by_name = {o.name: o for o in self.observables if o.n_samples}
-        cache, out = {}, {}
-        for name in names:
-            obs, key, _ = locate(name)
-            if obs in by_name:
-                if obs not in cache:
-                    cache[obs] = by_name[obs].result(cut)
-                if key in cache[obs]:
-                    out[name] = cache[obs][key]
-        return out
-
     def target_status(self, cut=None):
-        """name -> "" if its ``target_error`` is reached, else why not (the module
-        function ``target_status`` on the samples so far)."""
-        targets = self.settings.target_error
-        return target_status(targets, self.current(list(targets), cut),
-                             self._units(list(targets)))
+        """name -> "" if its ``target_error`` is reached, else why not
+        (``stopping.target_status`` on the samples so far)."""
+        targets = list(self.settings.target_error)
+        return target_status(self.settings.target_error,
+                             estimates_so_far(self.observables, targets, cut),
+                             units_of(self.observables, targets))
 
     def target_met(self):
         """Whether every ``target_error`` is reached (see the module docstring)."""
         return not any(self.target_status().values())
-
-    def _units(self, names):
-        by_name = {o.name: o for o in self.observables}
-        return {n: by_name[locate(n)[0]].unit(locate(n)[1]) for n in names}
 
     def _show(self, phase, done, total):
         if not self._bar.due():
@@ -373,9 +327,9 @@ class Run:
             return {name: ("met" if not why else why.split(":")[0])
                     for name, why in self.target_status().items()}
         names = [n for n in ("S", "T") if measurable(n, self.observables)]
-        units = self._units(names)
+        units = units_of(self.observables, names)
         out = {}
-        for name, est in self.current(names).items():
+        for name, est in estimates_so_far(self.observables, names).items():
             if units[name] != "1" and est.value:
                 text = f"{100 * est.error / abs(est.value):.2g}%"
             else:
@@ -419,26 +373,31 @@ class Run:
     def _results(self):
         return Results.from_observables(self.observables, self.info(), path=self.out)
 
+    def record(self, results=None):
+        """The ``RunRecord`` of the run as it stands (``results``: its current
+        ``Results``, computed here if there are samples and none are given)."""
+        sim = self.simulation
+        if results is None and self.progress.samples:
+            results = self._results()
+        info = self.info() if results is None else dict(results.info)
+        return RunRecord(sim.scene, sim.integrator.to_dict(), self.observables,
+                         self.settings, self.progress, info, sim.state, sim.checkpoint(),
+                         results)
+
     def _write(self, force=False, results=None):
-        """Rewrite the run file atomically if ``out`` is set and a write is due."""
-        if self.out is None:
+        """Hand the output a record if there is one and a write is due."""
+        if self.output is None:
             return
         now = time.monotonic()
         if not force and now - self._written < self.settings.checkpoint_every:
             return
-        from .io import write_run
-
         self.progress.wall_s = self._wall()
-        if results is None and self.progress.samples:
-            results = self._results()
-        write_run(self.out, self, results)
+        self.output.write(self.record(results))
         self._written = time.monotonic()
 
 
 def default_observables(scene=None):
     """The paper's set for ``scene`` (``granflow.observables.paper(scene)``)."""
-    from .observables import paper
-
     return paper(scene)
 
 
@@ -449,10 +408,10 @@ def check_new_file(out):
                              "file (for example a path ending in .h5)")
     if out is not None and os.path.exists(out):
         raise ParameterError(f"{os.fspath(out)} exists: continue that run with "
-                             "granflow.load(path).simulation().run() (or "
+                             "granflow.resume(path).run() (or "
                              "`granflow run --resume`), or choose another out")
 
 
 __all__ = ["CHECKPOINT_EVERY", "EQUILIBRATE_CAP", "EQUILIBRATE_CHUNK", "EQUILIBRATE_MIN",
-           "Run", "RunProgress", "RunSettings", "TARGET_CHECK",
-           "check_new_file", "default_observables", "target_status"]
+           "Run", "RunProgress", "RunRecord", "RunSettings", "TARGET_CHECK",
+           "check_new_file", "default_observables"]

@@ -1,8 +1,12 @@
 """``Simulation``: a scene, a state and an integrator, advanced in time and run."""
 
+import os
+
 from ._validate import non_negative_integer
 from .errors import GranflowError, ParameterError
 from .integrators import EventDriven, Integrator
+from .io.write import RunFile
+from .run import CHECKPOINT_EVERY, Run, RunSettings, check_new_file, default_observables
 from .scene import Scene
 from .state import State
 
@@ -36,8 +40,8 @@ class Simulation:
 
         run: (settings, progress, out) of a ``Simulation.run`` to continue - a
         ``granflow.run.RunSettings``, its ``RunProgress`` and the run file - as
-        ``granflow.load(path).simulation()`` passes them; ``observables`` are then the
-        run's, restored to their checkpoint.
+        ``granflow.resume(path)`` passes them; ``observables`` are then the run's,
+        restored to their checkpoint.
         """
         integrator = EventDriven() if integrator is None else integrator
         sim = cls.__new__(cls)
@@ -47,9 +51,8 @@ class Simulation:
         sim.observables = None if observables is None else list(observables)
         sim._run = None
         if run is not None:
-            from .run import Run
             settings, progress, out = run
-            sim._run = Run(sim, sim.observables, settings, progress, out=out)
+            sim._run = Run(sim, sim.observables, settings, progress, output=RunFile(out))
         return sim
 
     def checkpoint(self):
@@ -105,12 +108,9 @@ class Simulation:
         constructor, else ``granflow.observables.paper(scene)``.
 
         Calling ``run`` again continues the same run (longer ``strain``, another
-        ``target_error``); a Simulation from ``granflow.load(path).simulation()``
-        continues the file's run, and ``run()`` without arguments finishes it.
+        ``target_error``); a Simulation from ``granflow.resume(path)`` continues the
+        file's run, and ``run()`` without arguments finishes it.
         """
-        from .run import (CHECKPOINT_EVERY, Run, RunSettings, check_new_file,
-                          default_observables)
-
         if self._run is None:
             check_new_file(out)
             obs = observables if observables is not None else self.observables
@@ -121,16 +121,19 @@ class Simulation:
                 CHECKPOINT_EVERY if checkpoint_every is None else checkpoint_every)
             if seed is not None:
                 settings.seed = non_negative_integer("seed", seed)
-            self._run = Run(self, obs, settings, out=out)
+            self._run = Run(self, obs, settings,
+                            output=None if out is None else RunFile(out))
             self.observables = self._run.observables
         else:
             if observables is not None and list(observables) != self._run.observables:
                 raise ParameterError("this simulation's run already has its observables; "
                                      "start a new Simulation to measure others")
-            if out is not None and out != self._run.out:
+            output = None
+            if out is not None and os.fspath(out) != self._run.out:
                 check_new_file(out)
+                output = RunFile(out)
             self._run.extend(strain, equilibrate, sample_every, target_error,
-                             checkpoint_every, out)
+                             checkpoint_every, output)
         return self._run.execute(progress)
 
     @property

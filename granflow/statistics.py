@@ -108,12 +108,29 @@ class Estimate:
         converged and the series does not trend."""
         return bool(self.converged) and not bool(self.trending)
 
-    def attributes(self):
-        """The flags and counts of this estimate as plain values (the attributes of a
-        result in the run file, docs/format.md)."""
-        return {"n_samples": int(self.n_samples), "cut": int(self.cut),
-                "n_effective": float(self.n_effective), "converged": bool(self.converged),
-                "trending": bool(np.any(self.trending))}
+    def to_hdf5(self, group, name, units, **attributes):
+        """Write this estimate as the dataset ``name`` of the h5py ``group``: the value,
+        with attributes ``error``, ``units``, ``n_samples``, ``cut``, ``n_effective``,
+        ``converged``, ``trending`` and any further ``attributes`` (a result in the run
+        file, docs/format.md). ``from_hdf5`` reads it back."""
+        ds = group.create_dataset(name, data=np.asarray(self.value, dtype=float))
+        ds.attrs.update({"error": np.asarray(self.error, dtype=float), "units": units,
+                         **attributes, "n_samples": int(self.n_samples),
+                         "cut": int(self.cut), "n_effective": float(self.n_effective),
+                         "converged": bool(self.converged),
+                         "trending": bool(np.any(self.trending))})
+        return ds
+
+    @classmethod
+    def from_hdf5(cls, ds):
+        """The Estimate ``to_hdf5`` wrote to the h5py dataset ``ds`` (files without
+        ``trending`` read as not trending)."""
+        value, error = ds[()], ds.attrs["error"]
+        return cls(float(value) if np.ndim(value) == 0 else np.asarray(value),
+                   float(error) if np.ndim(error) == 0 else np.asarray(error),
+                   int(ds.attrs["n_samples"]), int(ds.attrs["cut"]),
+                   float(ds.attrs["n_effective"]), bool(ds.attrs["converged"]),
+                   bool(ds.attrs.get("trending", False)))
 
     def __str__(self):
         if np.ndim(self.value) == 0:

@@ -144,7 +144,7 @@ def test_help_is_plain_text_and_run_help_gives_every_default(capsys):
     text = " ".join(capsys.readouterr().out.split())
     for default in ("(default dumbbell)", "(default 1)", "(default 216)", "(default 0.5)",
                     "(default 0.8)", "(default 20)", "(default auto)", "(default 0.1)",
-                    "(default: none, nothing is written)", "(default: none)"):
+                    "(default none)"):
         assert default in text, default
     assert text.count("(default") == len(config.DEFAULTS)
 
@@ -180,7 +180,7 @@ def test_a_cold_start_says_that_it_compiles(cached, progress, shown, monkeypatch
         raise KeyboardInterrupt
 
     monkeypatch.setattr(cli, "loops_cached", lambda scene, n, melt: cached)
-    monkeypatch.setattr(gf, "initial_state", stop)
+    monkeypatch.setattr(cli, "initial_state", stop)
     argv = ["run", *(a for a in TINY_DISKS if progress is False or a != "--no-progress")]
     assert main(argv) == 130
     err = capsys.readouterr().err

@@ -103,7 +103,7 @@ def test_memory_is_estimated_before_anything_is_allocated(monkeypatch, capsys):
     def never(*args, **kwargs):
         raise AssertionError("initial_state was called")
 
-    monkeypatch.setattr(gf, "initial_state", never)
+    monkeypatch.setattr(cli, "initial_state", never)
     monkeypatch.setattr(cli, "available_memory", lambda: 1e9)
     argv = ["run", "--shape", "disk", "--n", "100000000", "--no-progress"]
     assert main(argv) == 2
@@ -143,7 +143,7 @@ def test_an_internal_error_still_shows_its_traceback(run_file, monkeypatch):
     def broken(path):
         raise RuntimeError("a bug")
 
-    monkeypatch.setattr(gf.io, "load", broken)
+    monkeypatch.setattr(cli, "load", broken)
     with pytest.raises(RuntimeError, match="a bug"):
         main(["summary", run_file])
 

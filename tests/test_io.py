@@ -81,14 +81,14 @@ def test_restart_from_the_file_is_bit_for_bit_the_uninterrupted_run(tmp_path):
     part = gf.Simulation(scene, state)
     part.run(strain=1.2, equilibrate="auto", out=tmp_path / "part.h5", progress=False)
     del part
-    resumed = gf.load(tmp_path / "part.h5").simulation()
+    resumed = gf.resume(tmp_path / "part.h5")
     res = resumed.run(strain=3, progress=False)
     same_state(whole.state, resumed.state)
     same_results(ref, res)
     same_results(gf.load(tmp_path / "whole.h5"), gf.load(tmp_path / "part.h5"))
     assert resumed.counters == whole.counters
     # a finished run continued without arguments stays as it is
-    again = gf.load(tmp_path / "whole.h5").simulation()
+    again = gf.resume(tmp_path / "whole.h5")
     same_results(ref, again.run(progress=False))
 
 
@@ -122,7 +122,7 @@ def test_a_killed_run_leaves_a_readable_file_that_continues_exactly(tmp_path):
     res = gf.load(out)                            # readable after SIGKILL mid-write
     done = res.info["samples"]
     assert done >= 30 and res["T"].value > 0
-    sim = res.simulation()
+    sim = gf.resume(out)
     strain = round((done + 7) * 0.1, 10)
     cont = sim.run(strain=strain, progress=False)
     scene, state = scene_and_state()
@@ -151,7 +151,7 @@ def test_unusable_files_raise_one_clear_error(tmp_path):
     with h5py.File(good, "a") as f:
         del f["checkpoint/engine/pos"]
     with pytest.raises(gf.GranflowError):
-        gf.load(good).simulation()
+        gf.resume(good)
     with pytest.raises(gf.ParameterError, match="exists"):
         gf.Simulation(scene, state).run(strain=1, out=good, progress=False)
 

@@ -16,8 +16,10 @@ from granflow import boundaries, observables, registry, rules, shapes
 
 @pytest.fixture
 def fresh_registry(monkeypatch):
-    """An empty registry that has not looked at entry points yet."""
-    monkeypatch.setattr(registry, "_CLASSES", {})
+    """A registry holding only the built-in classes, that has not looked at entry
+    points yet."""
+    monkeypatch.setattr(registry, "_CLASSES", {k: c for k, c in registry._CLASSES.items()
+                                               if c.__module__.startswith("granflow.")})
     monkeypatch.setattr(registry, "_ENTRY_POINTS", {"loaded": False, "failed": []})
 
 
@@ -140,5 +142,5 @@ def test_a_run_file_naming_an_unknown_type_is_refused_with_its_name(tmp_path,
     with h5py.File(path, "r+") as f:
         f.attrs["rule"] = json.dumps({"type": "PluginRule", "e": 0.5})
     with pytest.raises(gf.RunFileError) as err:
-        gf.load(path).simulation()
+        gf.resume(path)
     assert str(path) in str(err.value) and "unknown rule type 'PluginRule'" in str(err.value)

@@ -11,7 +11,7 @@ import pytest
 import granflow as gf
 from granflow import equilibration, statistics
 from granflow.observables.base import Observable
-from granflow.run import target_status
+from granflow.stopping import target_status
 
 
 def ar1(rng, n, phi, burn=200):
@@ -185,7 +185,7 @@ def test_the_seed_is_recorded_and_info_is_printed_rounded(tmp_path):
         assert int(f.attrs["seed"]) == 7
     line = [x for x in res.table().splitlines() if x.startswith("time ")][0]
     assert line.split()[1] == f"{res.info['time']:.6g}"
-    assert gf.load(tmp_path / "r.h5").simulation().run(strain=1.5, progress=False)
+    assert gf.resume(tmp_path / "r.h5").run(strain=1.5, progress=False)
     with h5py.File(tmp_path / "r.h5") as f:
         assert int(f.attrs["seed"]) == 7                  # kept when the run continues
 

@@ -47,8 +47,11 @@ import math
 import time
 from pathlib import Path
 
+import granflow as gf
 
 from ..errors import GranflowError, InelasticCollapse
+from ..observables import CollisionFrequency, GranularTemperature, OrientationalOrder, Stress
+from ..plots import _matplotlib
 
 N = 216
 SEED = 1
@@ -106,9 +109,6 @@ def _scene(gf, spec, contact_time=None):
 
 
 def _observables():
-    from ..observables import (CollisionFrequency, GranularTemperature,
-                              OrientationalOrder, Stress)
-
     return [OrientationalOrder(), GranularTemperature(), CollisionFrequency(), Stress()]
 
 
@@ -116,8 +116,6 @@ class _Runner:
     """Timed runs from base states, with compilation kept out of the timings."""
 
     def __init__(self, n=N, seed=SEED, budget=math.inf):
-        import granflow as gf
-
         self.gf = gf
         self.n = n
         self.seed = seed
@@ -340,8 +338,6 @@ def plot(records, path):
     """Speed (strain per CPU second) against |error| of S, T and p: one colour per
     scene, halving solid, fixed step dashed, hollow markers within 3 sigma of the
     reference, EventDriven a star at the error it reaches in the same strain."""
-    from ..plots import _matplotlib
-
     figure = _matplotlib()
     import matplotlib
 

@@ -34,6 +34,8 @@ import time
 
 import numpy as np
 
+import granflow as gf
+
 from ..errors import GranflowError
 from .speed import (C_MIN_COLLISIONS, EQUILIBRATION_TIME, SEED, _run_c,
                     cpu_us_per_collision, yardstick)
@@ -65,8 +67,6 @@ def _progress(text):
 def measure(n_small, n_large, rounds, chunk_cpu_s=CHUNK_CPU_S, progress=_progress):
     """The paired measurement (module docstring); returns the result dict (JSON-able).
     ``progress``: called with a line of text at each stage (None: silent)."""
-    import granflow as gf
-
     progress = progress or (lambda text: None)
     if not (2 <= n_small < n_large) or rounds < 2:
         raise GranflowError(f"growth needs 2 <= n_small < n_large and rounds >= 2, got "

@@ -40,6 +40,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import granflow as gf
+
 from ..config import DEFAULTS as DEFAULT_SCENE
 from ..errors import GranflowError
 
@@ -160,8 +162,6 @@ def child(t0, spec, mode, seconds):
     simulation is ready; "timed" then equilibrates, times ``seconds`` of ``advance``
     and, for elastic periodic cases, measures energy drift and the virial Z.
     """
-    import granflow as gf
-
     scene = _scene(gf, spec)
     state = gf.initial_state(scene, spec["n"], spec["area_fraction"], seed=SEED)
     sim = gf.Simulation(scene, state)

@@ -1,20 +1,19 @@
 """Boundaries: the abstract ``Boundary``, ``Periodic`` and ``LeesEdwards``."""
 
-from ..registry import rebuild
+from ..registry import rebuild, register
 from .base import Boundary, BoundaryKernels
 from .lees_edwards import LeesEdwards
 from .periodic import Periodic
 
 
+for _cls in (Periodic, LeesEdwards):
+    register(_cls)
+
+
 def from_dict(data):
-    """Rebuild a boundary from ``Boundary.to_dict()`` output (a built-in one, or a
-    plugin's: ``granflow.registry``)."""
-    kind = data.get("type")
-    if kind == "Periodic":
-        return Periodic()
-    if kind == "LeesEdwards":
-        return LeesEdwards(shear_rate=data["shear_rate"])
-    return rebuild("boundary", data, ("Periodic", "LeesEdwards"))
+    """Rebuild a boundary from ``Boundary.to_dict()`` output (a built-in one or a registered
+    plugin's: ``granflow.registry.rebuild``)."""
+    return rebuild("boundary", data)
 
 
 __all__ = ["Boundary", "BoundaryKernels", "Periodic", "LeesEdwards", "from_dict"]

@@ -41,6 +41,8 @@ class Boundary(abc.ABC):
         True if image rows slide (the engine then compiles the shear offset).
     """
 
+    component_kind = "boundary"  # what granflow.registry files it under
+
     @property
     @abc.abstractmethod
     def shear_rate(self) -> float:

@@ -1,13 +1,13 @@
 """HDF5 run files: one file per run, rewritten atomically at every checkpoint.
 
-``write_run`` writes a run (``layout`` lists every group, dataset and attribute;
-docs/format.md documents them with units), ``load`` reads its ``Results`` back and
-``read_simulation`` rebuilds a ``Simulation`` that continues it bit for bit.
+``RunFile`` is a run's output (``layout`` lists every group, dataset and attribute it
+writes; docs/format.md documents them with units), ``load`` reads a file's ``Results``
+back; ``granflow.resume`` continues its run bit for bit.
 """
 
 from .atomic import atomic_path
 from .errors import RunFileError
-from .read import load, read_simulation
-from .write import write_run
+from .read import load
+from .write import RunFile
 
-__all__ = ["RunFileError", "atomic_path", "load", "read_simulation", "write_run"]
+__all__ = ["RunFile", "RunFileError", "atomic_path", "load"]

@@ -1,5 +1,6 @@
-"""Reading run files: ``load`` (the ``Results``) and ``read_simulation`` (a
-``Simulation`` that continues the run bit for bit)."""
+"""Reading run files: ``open_run`` (checked, read-only), ``load`` (the ``Results``),
+``scene_of`` and ``stored_state`` (the scene and the last state). ``granflow.resume``
+continues a file's run."""
 
 import contextlib
 import os
@@ -7,7 +8,14 @@ import os
 import h5py
 import numpy as np
 
+from ..boundaries import from_dict as boundary_from_dict
 from ..errors import GranflowError
+from ..observables import Histogram
+from ..results import NAMES, Results
+from ..rules import from_dict as rule_from_dict
+from ..scene import Scene
+from ..shapes import from_dict as shape_from_dict
+from ..state import State
 from ..statistics import Estimate
 from .errors import RunFileError
 from .layout import FORMAT, VERSION, loads
@@ -44,17 +52,7 @@ def open_run(path):
         f.close()
 
 
-def _estimate(ds):
-    value = ds[()]
-    value = float(value) if np.ndim(value) == 0 else np.asarray(value)
-    error = ds.attrs["error"]
-    error = float(error) if np.ndim(error) == 0 else np.asarray(error)
-    return Estimate(value, error, int(ds.attrs["n_samples"]), int(ds.attrs["cut"]),
-                    float(ds.attrs["n_effective"]), bool(ds.attrs["converged"]),
-                    bool(ds.attrs.get("trending", False)))
-
-
-def _flat(group):
+def flat_datasets(group):
     """Flat dict "a/b" -> numpy array of every dataset below ``group``."""
     out = {}
 
@@ -67,30 +65,23 @@ def _flat(group):
 
 def scene_of(f):
     """The Scene stored in an open run file."""
-    from ..boundaries import from_dict as boundary
-    from ..rules import from_dict as rule
-    from ..scene import Scene
-    from ..shapes import from_dict as shape
-
-    return Scene(shape(loads(f.attrs["shape"])), rule(loads(f.attrs["rule"])),
-                 boundary(loads(f.attrs["boundary"])))
+    return Scene(shape_from_dict(loads(f.attrs["shape"])),
+                 rule_from_dict(loads(f.attrs["rule"])),
+                 boundary_from_dict(loads(f.attrs["boundary"])))
 
 
 def load(path):
-    """The ``Results`` of the run file ``path`` (as of its last checkpoint);
-    ``.simulation()`` on them continues the run."""
-    from ..observables import Histogram
-    from ..results import NAMES, Results
-
+    """The ``Results`` of the run file ``path`` (as of its last checkpoint;
+    ``granflow.resume(path)`` continues the run)."""
     with open_run(path) as f:
         estimates, units = {}, {}
         order = {name: k for k, name in enumerate(NAMES)}
         for name, ds in sorted(f["results"].items(), key=lambda kv: order.get(kv[0], 1e9)):
-            estimates[name] = _estimate(ds)
+            estimates[name] = Estimate.from_hdf5(ds)
             units[name] = str(ds.attrs["units"])
         raw, hists = {}, {}
         for name, g in f["observables"].items():
-            raw[name] = {k: _estimate(ds) for k, ds in g["results"].items()}
+            raw[name] = {k: Estimate.from_hdf5(ds) for k, ds in g["results"].items()}
             if "histograms" in g:
                 hists[name] = {
                     k: Histogram(h["edges"][()], h["density"][()], h["error"][()],
@@ -101,35 +92,8 @@ def load(path):
     return Results(estimates, units, info, raw, hists, path=os.fspath(path))
 
 
-def read_simulation(path):
-    """A ``Simulation`` at the checkpoint of ``path`` with its run (observables,
-    settings, progress) restored; ``sim.run()`` continues it, writing to ``path``."""
-    from ..integrators import EventDriven
-    from ..observables import from_dict as observable
-    from ..run import RunProgress, RunSettings
-    from ..simulation import Simulation
-
-    with open_run(path) as f:
-        scene = scene_of(f)
-        integ = loads(f.attrs["integrator"])
-        if integ.pop("type", None) != "EventDriven":
-            raise RunFileError(f"{path}: only EventDriven runs can be continued")
-        integrator = EventDriven(**integ)
-        observables = [observable(d) for d in loads(f.attrs["observables"])]
-        ck = f["checkpoint"]
-        for o in observables:
-            o.restore(scene, _flat(ck["observables"][o.name]))
-        engine = _flat(ck["engine"])
-        settings = RunSettings(**loads(f.attrs["settings"]))
-        progress = RunProgress(**loads(ck.attrs["progress"]))
-    return Simulation.from_checkpoint(scene, engine, integrator, observables,
-                                      run=(settings, progress, path))
-
-
 def stored_state(path):
     """(Scene, State) of the last checkpoint of ``path`` (for plots)."""
-    from ..state import State
-
     with open_run(path) as f:
         g = f["state"]
         state = State(g["positions"][()], g["velocities"][()], g["angles"][()],
@@ -138,4 +102,4 @@ def stored_state(path):
         return scene_of(f), state
 
 
-__all__ = ["load", "open_run", "read_simulation", "scene_of", "stored_state"]
+__all__ = ["flat_datasets", "load", "open_run", "scene_of", "stored_state"]

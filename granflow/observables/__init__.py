@@ -6,9 +6,7 @@ units, ``kinematics`` and ``collisional`` for the shared definitions (peculiar v
 stress, energy balance), ``granflow.statistics`` for the errors.
 """
 
-import attrs
-
-from ..registry import rebuild
+from ..registry import rebuild, register
 from .angular_velocity import MeanAngularVelocity
 from .base import Observable
 from .dissipation import Dissipation
@@ -47,30 +45,14 @@ def paper(scene=None):
     return [o for o in full if scene is None or o.applies_to(scene)]
 
 
-def _current_parameters(cls, data):
-    """Parameters of run files written before ``mean`` replaced ``local_mean``
-    (True: each snapshot's slab means, False: the imposed profile), and before
-    ``EnergyBalance`` lost its slabs (it uses the imposed profile)."""
-    data = dict(data)
-    if "local_mean" in data:
-        data.setdefault("mean", "snapshot" if data.pop("local_mean") else "imposed")
-    fields = {f.name for f in attrs.fields(cls)} if attrs.has(cls) else None
-    if fields is not None:
-        for retired in ("mean", "slabs"):
-            if retired not in fields:
-                data.pop(retired, None)
-    return data
+for _cls in BUILTIN.values():
+    register(_cls)
 
 
-def from_dict(data, registry=None):
-    """Rebuild an observable from ``Observable.to_dict()``: a built-in one, one of
-    ``registry`` (class name -> class), or a registered plugin's (``granflow.registry``)."""
-    classes = {**BUILTIN, **(registry or {})}
-    if data.get("type") in BUILTIN:
-        data = {"type": data["type"], **_current_parameters(BUILTIN[data["type"]], data)}
-    if data.get("type") in classes:
-        return classes[data["type"]](**{k: v for k, v in data.items() if k != "type"})
-    return rebuild("observable", data, classes)
+def from_dict(data):
+    """Rebuild an observable from ``Observable.to_dict()`` (a built-in one or a
+    registered plugin's: ``granflow.registry.rebuild``)."""
+    return rebuild("observable", data)
 
 
 def collect(observables, cut="auto"):

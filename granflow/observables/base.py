@@ -76,6 +76,8 @@ class Observable(abc.ABC):
         Class attribute: series and result keys -> units string.
     """
 
+    component_kind = "observable"  # what granflow.registry files it under
+
     name: ClassVar[str] = "observable"
     needs: ClassVar[str] = "snapshots"
     units: ClassVar[Mapping[str, str]] = {}
@@ -287,6 +289,23 @@ class Observable(abc.ABC):
         """The observable's parameters (its attrs fields)."""
         return attrs.asdict(self, recurse=False)
 
+    @classmethod
+    def from_dict(cls, data):
+        """Rebuild from ``to_dict()`` output. Run files written before ``mean``
+        replaced ``local_mean`` (True: each snapshot's slab means, False: the imposed
+        profile), and before ``EnergyBalance`` lost its slabs, are read into the current
+        parameters of the built-in observables."""
+        params = {k: v for k, v in data.items() if k != "type"}
+        if cls.__module__.startswith("granflow.observables."):
+            if "local_mean" in params:
+                params.setdefault("mean", "snapshot" if params.pop("local_mean")
+                                  else "imposed")
+            fields = {f.name for f in attrs.fields(cls)} if attrs.has(cls) else set()
+            for retired in ("mean", "slabs"):
+                if retired not in fields:
+                    params.pop(retired, None)
+        return cls(**params)
+
     def to_dict(self):
         """JSON-able description (``granflow.observables.from_dict`` rebuilds it)."""
         return {"type": type(self).__name__, **self.parameters()}
@@ -315,10 +334,7 @@ class Observable(abc.ABC):
         group.attrs["cut"] = c
         rg = group.create_group("results")
         for key, est in self.result(c).items():
-            ds = rg.create_dataset(key, data=np.asarray(est.value, dtype=float))
-            ds.attrs["error"] = np.asarray(est.error, dtype=float)
-            ds.attrs["units"] = self.unit(key)
-            ds.attrs.update(est.attributes())
+            est.to_hdf5(rg, key, self.unit(key))
         hists = self.histograms(c)
         if hists:
             hg = group.create_group("histograms")

@@ -58,6 +58,8 @@ class CollisionRule(abc.ABC):
         ``granflow.testing.check_collision``). Default False.
     """
 
+    component_kind = "rule"  # what granflow.registry files it under
+
     @property
     @abc.abstractmethod
     def dissipative(self) -> bool:

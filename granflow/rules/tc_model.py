@@ -13,6 +13,7 @@ import numpy as np
 
 from .._validate import positive
 from ..errors import ParameterError
+from ..registry import rebuild
 from .base import CollisionRule, RuleKernels
 from .normal_restitution import NormalRestitution, normal_impulse
 
@@ -76,3 +77,8 @@ class TCModel(CollisionRule):
     def to_dict(self):
         return {"type": "TCModel", "rule": self.rule.to_dict(),
                 "contact_time": self.contact_time}
+
+    @classmethod
+    def from_dict(cls, data):
+        """Rebuild from ``to_dict()`` output (the wrapped rule through the registry)."""
+        return cls(rebuild("rule", data["rule"]), data["contact_time"])

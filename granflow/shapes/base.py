@@ -92,6 +92,8 @@ class Shape(abc.ABC):
         Largest distance from the centre of mass to a point of the body (D).
     """
 
+    component_kind = "shape"  # what granflow.registry files it under
+
     rotating = True
 
     @property

@@ -109,7 +109,7 @@ def test_a_run_file_with_the_plugin_rule_continues_bit_for_bit(tmp_path):
     whole.run(strain=2, equilibrate=1, progress=False)
     part = gf.Simulation(scene, state)
     part.run(strain=1, equilibrate=1, out=tmp_path / "part.h5", progress=False)
-    resumed = gf.load(tmp_path / "part.h5").simulation()
+    resumed = gf.resume(tmp_path / "part.h5")
     assert resumed.scene.rule == scene.rule
     resumed.run(strain=2, progress=False)
     for field in ("positions", "velocities", "angles", "angular_velocities"):

@@ -1,0 +1,71 @@
+"""The stopping rule of a run with target errors: which targets are reached, and
+why the others are not.
+
+A target ``name -> error`` is reached when the result's standard error is at most
+``error``: relative to the value for results with units (T, p, nu, ...), absolute for
+dimensionless ones (S, theta_p, ratios); and only where the error can be trusted (the
+blocking found its plateau and the series does not trend, ``Estimate.trusted``).
+"""
+
+import math
+
+from .results import locate
+
+
+def estimates_so_far(observables, names, cut=None):
+    """name -> Estimate of the named results from the samples so far (only their
+    observables are evaluated), with the common cut of the final results (the largest
+    MSER cut of the sampled observables) unless ``cut`` is given."""
+    sampled = [o for o in observables if o.n_samples]
+    if cut is None:
+        cut = max([o.resolve_cut("auto") for o in sampled] or [0])
+    by_name = {o.name: o for o in sampled}
+    cache, out = {}, {}
+    for name in names:
+        obs, key, _ = locate(name)
+        if obs in by_name:
+            if obs not in cache:
+                cache[obs] = by_name[obs].result(cut)
+            if key in cache[obs]:
+                out[name] = cache[obs][key]
+    return out
+
+
+def units_of(observables, names):
+    """name -> units string of each named result ("1": dimensionless)."""
+    by_name = {o.name: o for o in observables}
+    return {n: by_name[locate(n)[0]].unit(locate(n)[1]) for n in names}
+
+
+def target_status(targets, estimates, units):
+    """name -> "" if the target error of that result is reached, else why not.
+
+    ``targets``: name -> error; ``estimates``: name -> ``Estimate``; ``units``: name ->
+    units ("1" = dimensionless: the error is absolute, else relative to the value).
+    """
+    out = {}
+    for name, goal in targets.items():
+        est = estimates.get(name)
+        if est is None:
+            out[name] = "not measured yet"
+            continue
+        err, value = float(est.error), float(est.value)
+        relative = units[name] != "1"
+        have = err / abs(value) if relative and value != 0.0 else err
+        text = f"{100 * have:.2g}%" if relative else f"{have:.2g}"
+        want = f"{100 * goal:.2g}%" if relative else f"{goal:.2g}"
+        if not (math.isfinite(err) and math.isfinite(value)):
+            out[name] = "no finite estimate yet"
+        elif est.trending:
+            out[name] = f"error {text}, but the series is still drifting (no steady value)"
+        elif not est.converged:
+            out[name] = (f"error {text} is a lower bound: the blocking found no plateau "
+                         "(the run is short for its correlation time)")
+        elif have > goal:
+            out[name] = f"error {text} > target {want}"
+        else:
+            out[name] = ""
+    return out
+
+
+__all__ = ["estimates_so_far", "target_status", "units_of"]
