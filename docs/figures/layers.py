@@ -2,8 +2,9 @@
 
     python docs/figures/layers.py
 
-Each layer imports only the layers below it; the labels between two layers name what
-crosses that boundary. Needs matplotlib (the ``plot`` extra).
+Each layer imports only the layers below it (tests/test_layers.py checks it, and
+LAYERS below follows its order); the labels between two layers name what crosses that
+boundary. Needs matplotlib (the ``plot`` extra).
 """
 
 import pathlib
@@ -17,34 +18,44 @@ from matplotlib.patches import FancyBboxPatch  # noqa: E402
 
 OUT = pathlib.Path(__file__).with_suffix(".svg")
 
-# top to bottom: (layer, modules, what the layer below hands up to it)
+# top to bottom, as tests/test_layers.py orders them: (layer, modules, what the layer
+# below hands up to it)
 LAYERS = [
-    ("command line", "cli.py, config.py (run keys), plots.py",
-     "load(path) -> Results, the run-file writer, the bench suites"),
-    ("files and studies", "io/ (run files: write, load, resume), bench/ (speed, accuracy, growth)",
-     "a run's record (settings, progress, results, checkpoint)"),
-    ("run driver", "run.py (Run: equilibrate, measure, stop, checkpoint), equilibration.py, progress.py",
-     "estimates with errors, by name (Results)"),
-    ("observables", "observables/ (Observable protocol, the paper's set), statistics.py, results.py",
-     "synchronised State and CollisionLog of each interval"),
-    ("Simulation", "simulation.py, scene.py, state.py, initial.py, collision_log.py",
-     "engine: advance(duration), state(), counters, checkpoint()"),
-    ("engines", "integrators/ (EventDriven, Retrospective), codegen.py, contact.py",
+    ("command line", "cli.py: granflow run / summary / snapshot / profiles / bench",
+     "the bench suites"),
+    ("benchmarks", "bench/ (speed, accuracy, growth; engine/: one engine detail each)",
+     "the public API: import granflow as gf"),
+    ("public API", "__init__.py (the names of docs/api.md)",
+     "the contract checks, the run keys, the figures of a run file"),
+    ("tools", "testing/, config.py (run keys, built-in scene), plots.py",
+     "Simulation, initial_state, resume"),
+    ("simulation", "simulation.py (Simulation), initial.py (initial_state), resume.py",
+     "RunFile, the run's output; load(path) -> Results"),
+    ("files", "io/ (run files: layout, write, read)",
+     "RunRecord: settings, progress, results, checkpoint"),
+    ("run driver", "run.py (Run: equilibrate, measure, checkpoint), stopping.py",
+     "estimates with errors by name (Results); when a run is steady"),
+    ("measurement", "observables/, results.py, equilibration.py",
+     "engine: advance(duration) -> CollisionLog, state(), checkpoint()"),
+    ("engines", "integrators/ (EventDriven, Retrospective)",
      "params() arrays and kernels(): numba functions (the kernel contract)"),
-    ("components", "shapes/, rules/, boundaries/ (attrs classes; plugins register in registry.py)",
-     None),
+    ("components", "shapes/, rules/, boundaries/, scene.py, contact.py",
+     "State, CollisionLog, Estimate, errors, the registry, codegen"),
+    ("foundation", "errors.py, state.py, collision_log.py, statistics.py, registry.py, "
+     "codegen.py, progress.py", None),
 ]
 
-COLOURS = ["#d9e8f5", "#dcefdc", "#fbe5c8", "#f6d6e6", "#e6ddf3", "#fdf3c4", "#e0e0e0"]
+COLOURS = ["#d9e8f5", "#d6eef0", "#dcefdc", "#eaf3d2", "#e6ddf3", "#f6d6e6", "#fbe5c8",
+           "#fde9c9", "#fdf3c4", "#eeeeee", "#e0e0e0"]
 
 
 def draw():
-    fig = Figure(figsize=(9.0, 8.2))
+    fig = Figure(figsize=(9.0, 11.6))
     ax = fig.add_axes([0, 0, 1, 1])
     ax.set_xlim(0, 10)
-    ax.set_ylim(0, 10.4)
+    ax.set_ylim(-0.45, 14.8)
     ax.axis("off")
-    height, gap, top = 0.95, 0.5, 10.1
+    height, gap, top = 0.88, 0.46, 14.5
     for k, (name, modules, below) in enumerate(LAYERS):
         y = top - k * (height + gap) - height
         ax.add_patch(FancyBboxPatch((0.4, y), 9.2, height,
@@ -63,8 +74,8 @@ def draw():
                                         linestyle=(0, (3, 2))))
             ax.text(1.85, (ya + yb) / 2, below, fontsize=9, style="italic",
                     va="center", ha="left", color="#444444")
-    ax.text(0.4, 0.12, "solid arrow: imports and calls down;  dashed arrow: what the lower "
-            "layer hands up (label).  errors.py, registry.py: used by every layer",
+    ax.text(0.4, -0.3, "solid arrow: imports and calls down;  dashed arrow: what the lower "
+            "layer hands up (label). Each layer imports only layers below it.",
             fontsize=8.5, color="#555555", ha="left", va="bottom")
     fig.savefig(OUT, metadata={"Date": None})
     return OUT
