@@ -14,6 +14,8 @@ Units: D = m = 1, tau = 1 / shear rate; impulses in m D / tau.
 """
 
 import argparse
+import os
+import sys
 from typing import ClassVar
 
 import attrs
@@ -59,6 +61,8 @@ parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--quick", action="store_true", help="a tiny run (seconds), for a test")
 parser.add_argument("--out", default="custom_observable.h5", help="run file to write")
 args = parser.parse_args()
+if os.path.exists(args.out):  # granflow never overwrites a run file
+    sys.exit(f"{args.out} exists: delete it, or give another --out")
 
 n, strain, equilibrate = (40, 4, 2) if args.quick else (216, 100, "auto")
 
