@@ -25,9 +25,18 @@ PREFIX = "slab_"
 
 @attrs.define(eq=False, slots=False)
 class SlabObservable(Observable):
-    """``slabs``: equal slabs across y for the local mean velocity; ``mean``: which
-    mean the fluctuations are taken about, "run" (default, the paper's), "snapshot" or
-    "imposed" (``granflow.observables.kinematics``)."""
+    """Base of the observables of velocity fluctuations, which record per-slab sums
+    (``granflow.observables.kinematics``).
+
+    Parameters
+    ----------
+    slabs : int
+        Equal slabs across y for the local mean velocity. Default 10.
+    mean : str
+        Which mean the fluctuations are taken about: "run" (default, the paper's),
+        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
+        temperatures").
+    """
 
     slabs: int = attrs.field(default=10, converter=int)
     mean: str = attrs.field(default="run", converter=check_mean)

@@ -32,7 +32,15 @@ from .histogram import Histogram, density
 
 @attrs.define(eq=False, slots=False)
 class OrientationalOrder(Observable):
-    """Q, S, theta_p and P(theta). ``bins``: histogram bins of P(theta) over a width pi."""
+    """The orientational order: Q, S, theta_p and the distribution P(theta).
+
+    Applies only to oriented bodies (``Shape.oriented``).
+
+    Parameters
+    ----------
+    bins : int
+        Histogram bins of P(theta) over a width pi. Default 36.
+    """
 
     bins: int = attrs.field(default=36, converter=int)
 

@@ -39,7 +39,19 @@ def total_components(s):
 
 @attrs.define(eq=False, slots=False)
 class Stress(SlabObservable):
-    """``slabs``/``mean``: the peculiar velocity of the kinetic part (``SlabObservable``)."""
+    """The pressure tensor, kinetic and collisional parts (m / tau^2; positive in
+    compression, docs/conventions.md, "Stress sign convention").
+
+    Parameters
+    ----------
+    slabs : int
+        Equal slabs across y for the local mean velocity of the
+        kinetic part. Default 10.
+    mean : str
+        Which mean the fluctuations are taken about: "run" (default, the paper's),
+        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
+        temperatures").
+    """
 
     name = "stress"
     needs = "both"

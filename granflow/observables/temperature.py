@@ -22,7 +22,17 @@ from .kinematics import temperature_series, total_temperature
 
 @attrs.define(eq=False, slots=False)
 class GranularTemperature(SlabObservable):
-    """T_x, T_y, T_omega, T; ``slabs`` and ``mean`` as in ``SlabObservable``."""
+    """The granular temperatures T_x, T_y, T_omega and T (m D^2 / tau^2).
+
+    Parameters
+    ----------
+    slabs : int
+        Equal slabs across y for the local mean velocity. Default 10.
+    mean : str
+        Which mean the fluctuations are taken about: "run" (default, the paper's),
+        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
+        temperatures").
+    """
 
     name = "temperature"
     needs = "snapshots"

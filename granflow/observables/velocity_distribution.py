@@ -35,8 +35,21 @@ COMPONENTS = ("x", "y", "w")
 
 @attrs.define(eq=False, slots=False)
 class VelocityDistribution(SlabObservable):
-    """``bins`` histogram bins over [-``extent``, ``extent``] (in units of the rms);
-    ``slabs``/``mean`` as in ``SlabObservable``."""
+    """Distributions of the scaled velocity fluctuations f_x, f_y, f_w.
+
+    Parameters
+    ----------
+    bins : int
+        Histogram bins. Default 40.
+    extent : float
+        The histograms cover [-extent, extent] in units of the rms. Default 5.
+    slabs : int
+        Equal slabs across y for the local mean velocity. Default 10.
+    mean : str
+        Which mean the fluctuations are taken about: "run" (default, the paper's),
+        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
+        temperatures").
+    """
 
     bins: int = attrs.field(default=40, converter=int)
     extent: float = attrs.field(default=5.0, converter=float)
