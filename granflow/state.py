@@ -11,8 +11,11 @@ import numpy as np
 from .errors import ParameterError
 
 
-def _array():
-    return attrs.field(converter=lambda value: np.array(value, dtype=np.float64))
+def _array(units, shape):
+    """A float64 array field with its ``units`` and its ``shape`` ("n": one row per
+    body) in the field's metadata."""
+    return attrs.field(converter=lambda value: np.array(value, dtype=np.float64),
+                       metadata={"units": units, "shape": shape})
 
 
 @attrs.define(eq=False)
@@ -37,13 +40,14 @@ class State:
         x shift of the image row above, in [0, lx); 0 if periodic. Default 0.
     """
 
-    positions: np.ndarray = _array()
-    velocities: np.ndarray = _array()
-    angles: np.ndarray = _array()
-    angular_velocities: np.ndarray = _array()
-    box: np.ndarray = _array()
-    time: float = attrs.field(default=0.0, converter=float)
-    shear_offset: float = attrs.field(default=0.0, converter=float)
+    positions: np.ndarray = _array("D", ("n", 2))
+    velocities: np.ndarray = _array("D / tau", ("n", 2))
+    angles: np.ndarray = _array("rad", ("n",))
+    angular_velocities: np.ndarray = _array("rad / tau", ("n",))
+    box: np.ndarray = _array("D", (2,))
+    time: float = attrs.field(default=0.0, converter=float, metadata={"units": "tau"})
+    shear_offset: float = attrs.field(default=0.0, converter=float,
+                                      metadata={"units": "D"})
 
     @property
     def n(self):
@@ -52,9 +56,7 @@ class State:
 
     def copy(self):
         """A deep copy."""
-        return State(self.positions.copy(), self.velocities.copy(), self.angles.copy(),
-                     self.angular_velocities.copy(), self.box.copy(), self.time,
-                     self.shear_offset)
+        return attrs.evolve(self, **{name: getattr(self, name).copy() for name in ARRAYS})
 
     def validate(self):
         """Check the arrays.
@@ -66,9 +68,8 @@ class State:
             2 bodies and the box sides are positive.
         """
         n = len(self.positions)
-        expect = {"positions": (n, 2), "velocities": (n, 2), "angles": (n,),
-                  "angular_velocities": (n,), "box": (2,)}
-        for name, shape in expect.items():
+        for name in ARRAYS:
+            shape = tuple(n if d == "n" else d for d in ARRAYS[name][1])
             arr = getattr(self, name)
             if arr.shape != shape:
                 raise ParameterError(
@@ -99,3 +100,10 @@ class State:
         trans = 0.5 * shape.mass * float(np.sum(self.velocities ** 2))
         rot = 0.5 * shape.moment_of_inertia * float(np.sum(self.angular_velocities ** 2))
         return trans, rot
+
+
+#: array field name -> (units, shape with "n" for the number of bodies)
+ARRAYS = {f.name: (f.metadata["units"], f.metadata["shape"]) for f in attrs.fields(State)
+          if "shape" in f.metadata}
+#: every field of a State, arrays first, then the scalars ``time`` and ``shear_offset``
+FIELDS = tuple(f.name for f in attrs.fields(State))

@@ -11,11 +11,12 @@ each component's ``to_dict()``), ``observables`` (JSON list of ``to_dict()``),
 
 import json
 
+from ..state import ARRAYS
+
 FORMAT = "granflow-run"
 VERSION = 1
 
-STATE_UNITS = {"positions": "D", "velocities": "D / tau", "angles": "rad",
-               "angular_velocities": "rad / tau", "box": "D"}
+STATE_UNITS = {name: units for name, (units, _) in ARRAYS.items()}
 
 
 def dumps(value):

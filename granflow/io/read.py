@@ -15,7 +15,7 @@ from ..results import NAMES, Results
 from ..rules import from_dict as rule_from_dict
 from ..scene import Scene
 from ..shapes import from_dict as shape_from_dict
-from ..state import State
+from ..state import ARRAYS, State
 from ..statistics import Estimate
 from .errors import RunFileError
 from .layout import FORMAT, VERSION, loads
@@ -96,9 +96,9 @@ def stored_state(path):
     """(Scene, State) of the last checkpoint of ``path`` (for plots)."""
     with open_run(path) as f:
         g = f["state"]
-        state = State(g["positions"][()], g["velocities"][()], g["angles"][()],
-                      g["angular_velocities"][()], g["box"][()],
-                      float(g.attrs["time"]), float(g.attrs["shear_offset"]))
+        state = State(**{name: g[name][()] for name in ARRAYS},
+                      time=float(g.attrs["time"]),
+                      shear_offset=float(g.attrs["shear_offset"]))
         return scene_of(f), state
 
 

@@ -39,11 +39,9 @@ import attrs
 import numpy as np
 
 from .. import statistics
-from ..state import State
+from ..state import ARRAYS as STATE_ARRAYS, FIELDS as STATE_FIELDS, State
 
 NEEDS = ("snapshots", "log", "both")
-STATE_FIELDS = ("positions", "velocities", "angles", "angular_velocities", "box", "time",
-                "shear_offset")
 
 DIMENSIONLESS = "1"
 TEMPERATURE = "m D^2 / tau^2"
@@ -195,7 +193,7 @@ class Observable(abc.ABC):
         ``scene``; an empty ``data`` leaves the observable unstarted."""
         if not data:
             return self
-        last = State(*(data[f"last_state/{f}"] for f in STATE_FIELDS[:5]),
+        last = State(**{f: data[f"last_state/{f}"] for f in STATE_ARRAYS},
                      time=float(data["last_state/time"]),
                      shear_offset=float(data["last_state/shear_offset"]))
         self.start(scene, last)
