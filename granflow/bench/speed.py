@@ -225,7 +225,7 @@ def yardstick():
         path = Path(configured)
         where = "$GRANFLOW_YARDSTICK"
     else:
-        path = Path(__file__).resolve().parents[1].parent / "shared" / "yardstick"
+        path = Path(__file__).resolve().parents[2].parent / "shared" / "yardstick"
         where = "../shared/yardstick relative to the repository root"
     script = path / "run.sh" if path.is_dir() else path
     if not script.is_file():
