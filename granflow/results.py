@@ -1,14 +1,17 @@
 """``Results``: what a run measured, by name, each with its standard error.
 
-``NAMES`` is the one table that maps the short public names (``sim.results["S"]``,
-``granflow summary``, the ``/results`` group of the HDF5 file) onto the built-in
-observables' own result keys. The scalar results of any other observable (a plugin's,
-a user's) are published under their own key when it is the observable's name
-(``res["abs_vy"]`` for an observable named "abs_vy" with a result "abs_vy"), else as
-"<observable name>.<key>" (``publish``); they can be a target error as well. Sign conventions (docs/conventions.md): ``sxx``, ``syy`` are the
-diagonal components of the pressure tensor P (positive in compression, as the paper's
-sigma_xx with p = (sigma_xx + sigma_yy) / 2); ``sxy = -P_xy`` and ``syx = -P_yx`` are
-the shear stresses with the paper's sign (positive for a positive shear rate).
+Every observable names its results: a built-in one lists the scalar results it
+publishes (``Observable.published``: ``res["S"]``, ``granflow summary``, target errors,
+the ``/results`` group of the HDF5 file), under the same key its ``result()`` uses;
+``Results.observables`` holds every result of every observable. The scalar results of
+an observable that does not declare them (a plugin's, a user's) are published under
+their own key when it is the observable's name (``res["abs_vy"]`` for an observable
+named "abs_vy" with a result "abs_vy"), else as "<observable name>.<key>"
+(``publish``); they can be a target error as well. Sign conventions
+(docs/conventions.md): ``sxx``, ``syy`` are the diagonal components of the pressure
+tensor P (positive in compression, as the paper's sigma_xx with p = (sigma_xx +
+sigma_yy) / 2); ``sxy = -P_xy`` and ``syx = -P_yx`` are the shear stresses with the
+paper's sign (positive for a positive shear rate).
 
 Units: D = m = 1, time tau = 1 / shear rate (see ``granflow.observables.base``); each
 result's units are in ``Results.units``.
@@ -20,94 +23,71 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .errors import GranflowError
-from .observables import collect
-
-#: public name -> (observable name, its result key, description)
-NAMES = {
-    "S": ("order", "S", "orientational order parameter (largest eigenvalue of <Q>)"),
-    "theta_p": ("order", "theta_p", "angle of the director (eigenvector of <Q>)"),
-    "Q_xx": ("order", "Q_xx", "order tensor <cos 2 theta>"),
-    "Q_xy": ("order", "Q_xy", "order tensor <sin 2 theta>"),
-    "T": ("temperature", "T", "granular temperature (T_x + T_y + T_w) / 3"),
-    "Tx": ("temperature", "T_x", "m <v'_x^2>"),
-    "Ty": ("temperature", "T_y", "m <v'_y^2>"),
-    "Tw": ("temperature", "T_w", "I <omega'^2>"),
-    "Tx_over_T": ("temperature", "T_x_over_T", "T_x / T"),
-    "Ty_over_T": ("temperature", "T_y_over_T", "T_y / T"),
-    "Tw_over_T": ("temperature", "T_w_over_T", "T_w / T"),
-    "nu": ("collision_frequency", "nu", "collisions per body per unit time"),
-    "p": ("stress", "p", "pressure (P_xx + P_yy) / 2"),
-    "sxx": ("stress", "P_xx", "normal stress P_xx (kinetic + collisional)"),
-    "syy": ("stress", "P_yy", "normal stress P_yy (kinetic + collisional)"),
-    "sxy": ("stress", "s_xy", "shear stress -P_xy"),
-    "syx": ("stress", "s_yx", "shear stress -P_yx"),
-    "shear_stress": ("stress", "shear_stress", "(sxy + syx) / 2"),
-    "sxy_over_p": ("stress", "shear_stress_over_p", "(sxy + syx) / (2 p)"),
-    "N1_over_p": ("stress", "normal_stress_difference", "(sxx - syy) / p"),
-    "antisymmetry": ("stress", "antisymmetry", "2 (sxy - syx) / (sxy + syx)"),
-    "omega_mean": ("angular_velocity", "omega", "mean angular velocity (ccw positive)"),
-    "omega_scaled": ("angular_velocity", "omega_scaled", "<omega> / (-shear_rate / 2)"),
-    "dissipation": ("dissipation", "Gamma", "energy lost in collisions per area and time"),
-    "shear_work": ("energy_balance", "shear_work", "-shear_rate (P^k_xy + P^c_yx)"),
-    "energy_balance": ("energy_balance", "ratio", "shear work / dissipation (1 if steady)"),
-    "skewness_vx": ("velocity_distribution", "skewness_x", "skewness of v'_x"),
-    "skewness_vy": ("velocity_distribution", "skewness_y", "skewness of v'_y"),
-    "skewness_w": ("velocity_distribution", "skewness_w", "skewness of omega'"),
-    "kurtosis_vx": ("velocity_distribution", "kurtosis_x", "excess kurtosis of v'_x"),
-    "kurtosis_vy": ("velocity_distribution", "kurtosis_y", "excess kurtosis of v'_y"),
-    "kurtosis_w": ("velocity_distribution", "kurtosis_w", "excess kurtosis of omega'"),
-    "T_phi2_1me2": ("ratios", "T_phi2_1me2", "T phi^2 (1 - e^2)"),
-    "nu_over_phi_sqrtT": ("ratios", "nu_over_phi_sqrtT", "nu / (phi sqrt T)"),
-    "p_over_T": ("ratios", "p_over_T", "p / T"),
-    "p_over_nu_sqrtT": ("ratios", "p_over_nu_sqrtT", "p / (nu sqrt T)"),
-    "sxy_over_p_sqrt_1me2": ("ratios", "s_xy_over_p_sqrt_1me2", "sxy / (p sqrt(1 - e^2))"),
-    "D_prime": ("ratios", "D_prime", "sxy gamma / ((1 - e^2) phi^2 T^1.5)"),
-    "D_double_prime": ("ratios", "D_double_prime", "sxy gamma / ((1 - e^2) phi nu T)"),
-}
+from .errors import GranflowError, ParameterError
+from .observables import BUILTIN, collect
 
 #: run counters reported next to the estimates (exact numbers, no error)
 INFO_KEYS = ("collisions", "strain", "wall_s")
-#: the observables whose results ``NAMES`` names
-BUILTIN_OBSERVABLES = frozenset(obs for obs, _, _ in NAMES.values())
+#: the order of the built-in results (``granflow.observables.paper``'s), for files
+ORDER = tuple(key for cls in BUILTIN.values() for key in (cls.published or {}))
+
+
+def _publishes(observable):
+    return observable.published is not None
 
 
 def publish(observable, key):
-    """Public name of result ``key`` of an observable named ``observable`` that is not
-    in ``NAMES``."""
+    """Public name of the result ``key`` of an observable named ``observable`` that
+    does not declare what it publishes (``Observable.published`` None)."""
     return key if key == observable else f"{observable}.{key}"
 
 
-def locate(name):
-    """(observable name, result key, description) of the public ``name``."""
-    if name in NAMES:
-        return NAMES[name]
+def locate(name, observables):
+    """(observable name, result key, description) of the public ``name`` among
+    ``observables``: a key one of them publishes, else "<observable>[.<key>]"."""
+    for o in observables:
+        if _publishes(o) and name in o.published:
+            return o.name, name, o.published[name]
     observable, dot, key = name.partition(".")
-    return (observable, key if dot else name, "")
+    return observable, key if dot else name, ""
 
 
 def names_of(observables):
-    """The public names ``observables`` publish, for messages: every ``NAMES`` entry
-    of theirs, and "<name>[.<key>]" for each other observable."""
-    have = {o.name for o in observables}
-    return ([n for n, (obs, _, _) in NAMES.items() if obs in have]
-            + [f"{o.name}[.<key>]" for o in observables
-               if o.name not in BUILTIN_OBSERVABLES])
+    """The public names ``observables`` publish, for messages: every key they declare,
+    and "<name>[.<key>]" for each observable that does not declare its keys."""
+    return ([key for o in observables if _publishes(o) for key in o.published]
+            + [f"{o.name}[.<key>]" for o in observables if not _publishes(o)])
 
 
 def measurable(name, observables):
-    """Whether ``observables`` (a list) publish the result ``name``: a ``NAMES`` entry
-    whose observable is there, or "<name>" / "<name>.<key>" of another one there (its
-    keys are known only once it has results)."""
-    have = {o.name for o in observables}
-    if name in NAMES:
-        return NAMES[name][0] in have
+    """Whether ``observables`` (a list) publish the result ``name``: a key one of them
+    declares, or "<name>" / "<name>.<key>" of one that does not declare its keys
+    (known only once it has results)."""
+    if any(_publishes(o) and name in o.published for o in observables):
+        return True
     observable = name.partition(".")[0]
-    return observable in have and observable not in BUILTIN_OBSERVABLES
+    return any(o.name == observable and not _publishes(o) for o in observables)
+
+
+def check_names(observables):
+    """ParameterError unless the observables have distinct names and publish distinct
+    results."""
+    names = [o.name for o in observables]
+    if len(set(names)) != len(names):
+        raise ParameterError(f"observables must have distinct names, got {names}")
+    seen = {}
+    for o in observables:
+        keys = list(o.published) if _publishes(o) else [o.name]
+        for key in keys:
+            if key in seen:
+                raise ParameterError(
+                    f"observables {seen[key]!r} and {o.name!r} both publish a result "
+                    f"{key!r}: rename one of them")
+            seen[key] = o.name
 
 
 class Results(Mapping):
-    """Read-only mapping public name (``NAMES``) -> ``statistics.Estimate``.
+    """Read-only mapping public name (module docstring) -> ``statistics.Estimate``.
 
     Attributes: ``units`` (name -> units string), ``info`` (run counters: at least
     ``collisions`` during the measurement, measured ``strain``, ``wall_s`` wall-clock
@@ -141,19 +121,16 @@ class Results(Mapping):
         if isinstance(cut, str):
             cut = max([o.resolve_cut(cut) for o in sampled] or [0])
         raw = collect(sampled, cut)
-        by_name = {o.name: o for o in sampled}
         estimates, units = {}, {}
-        for name, (obs, key, _) in NAMES.items():
-            if obs in raw and key in raw[obs]:
-                estimates[name] = raw[obs][key]
-                units[name] = by_name[obs].unit(key)
-        for obs in raw:
-            if obs in BUILTIN_OBSERVABLES:
-                continue
-            for key, est in raw[obs].items():
-                if np.ndim(est.value) == 0:
-                    estimates[publish(obs, key)] = est
-                    units[publish(obs, key)] = by_name[obs].unit(key)
+        for o in sampled:
+            if _publishes(o):
+                names = {key: key for key in o.published if key in raw[o.name]}
+            else:
+                names = {key: publish(o.name, key) for key, est in raw[o.name].items()
+                         if np.ndim(est.value) == 0}
+            for key, name in names.items():
+                estimates[name] = raw[o.name][key]
+                units[name] = o.unit(key)
         hists = {o.name: o.histograms(cut) for o in sampled}
         return cls(estimates, units, {**info, "cut": int(cut)}, raw,
                    {k: v for k, v in hists.items() if v}, path)

@@ -47,7 +47,7 @@ from .errors import NoSteadyStateWarning, ParameterError
 from .observables import paper
 from .observables.driver import observe_interval
 from .progress import ProgressBar
-from .results import BUILTIN_OBSERVABLES, NAMES, Results, measurable, names_of
+from .results import Results, check_names, measurable, names_of
 from .stopping import estimates_so_far, target_status, units_of
 
 TARGET_CHECK = 16         # samples between target-error checks
@@ -158,13 +158,8 @@ class Run:
     ``granflow.io.RunFile``)."""
 
     def __init__(self, simulation, observables, settings, progress=None, output=None):
-        names = [o.name for o in observables]
-        if len(set(names)) != len(names):
-            raise ParameterError(f"observables must have distinct names, got {names}")
+        check_names(observables)
         for o in observables:
-            if o.name in NAMES and o.name not in BUILTIN_OBSERVABLES:
-                raise ParameterError(f"observable name {o.name!r} is the name of a built-in "
-                                     "result: choose another name")
             if not o.applies_to(simulation.scene):
                 raise ParameterError(
                     f"{type(o).__name__} does not apply to this scene ({simulation.scene.shape!r}"

@@ -22,7 +22,7 @@ def estimates_so_far(observables, names, cut=None):
     by_name = {o.name: o for o in sampled}
     cache, out = {}, {}
     for name in names:
-        obs, key, _ = locate(name)
+        obs, key, _ = locate(name, observables)
         if obs in by_name:
             if obs not in cache:
                 cache[obs] = by_name[obs].result(cut)
@@ -34,7 +34,11 @@ def estimates_so_far(observables, names, cut=None):
 def units_of(observables, names):
     """name -> units string of each named result ("1": dimensionless)."""
     by_name = {o.name: o for o in observables}
-    return {n: by_name[locate(n)[0]].unit(locate(n)[1]) for n in names}
+    out = {}
+    for name in names:
+        obs, key, _ = locate(name, observables)
+        out[name] = by_name[obs].unit(key)
+    return out
 
 
 def target_status(targets, estimates, units):

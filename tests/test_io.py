@@ -51,7 +51,7 @@ def test_file_holds_scene_settings_series_results_and_checkpoint(tmp_path):
                                           progress=False)
     with h5py.File(path, "r") as f:
         a = f.attrs
-        assert a["format"] == "granflow-run" and a["format_version"] == 1
+        assert a["format"] == "granflow-run" and a["format_version"] == 2
         assert a["granflow_version"] == gf.__version__
         assert json.loads(a["rule"]) == {"type": "NormalRestitution", "e": 0.8}
         assert json.loads(a["boundary"])["shear_rate"] == 1.0

@@ -157,7 +157,7 @@ def test_temperatures_of_a_hand_made_field_remove_the_linear_profile_exactly():
     o = feed(obs.GranularTemperature(slabs=slabs, mean="snapshot"), scene, [st, st])
     r = o.result(cut=0)
     assert r["T"].value == pytest.approx((tx + ty + tw) / 3, rel=1e-12)
-    assert r["T_x_over_T"].value == pytest.approx(3 * tx / (tx + ty + tw), rel=1e-9)
+    assert r["Tx_over_T"].value == pytest.approx(3 * tx / (tx + ty + tw), rel=1e-9)
     # without the local mean only the imposed profile is removed: the slab offsets heat
     tx0, _, _ = kinematics.temperatures(st, scene, slabs, mean="imposed")
     assert tx0 == pytest.approx(2.0 * np.sum((offsets[b, 0] + fx) ** 2) / n, rel=1e-12)
@@ -181,16 +181,16 @@ def test_the_run_mean_keeps_collective_fluctuations_that_snapshot_means_remove()
                          omegas=spin + sign * 0.7, box=box) for sign in (1.0, 1.0, -1.0)]
     res = feed(obs.GranularTemperature(slabs=slabs), scene, states).result(cut=0)
     tx = np.mean([1.5 * np.sum((sign * o[b] + fx) ** 2) / n for sign in (1.0, -1.0)])
-    assert res["T_x"].value == pytest.approx(tx, rel=1e-12)
-    assert res["T_y"].value == pytest.approx(1.5 * np.sum(fy ** 2) / n, rel=1e-12)
+    assert res["Tx"].value == pytest.approx(tx, rel=1e-12)
+    assert res["Ty"].value == pytest.approx(1.5 * np.sum(fy ** 2) / n, rel=1e-12)
     mean_spin = spin.mean()
     tw = np.mean([np.sum((spin + sign * 0.7 - mean_spin) ** 2) for sign in (1.0, -1.0)])
-    assert res["T_w"].value == pytest.approx(shape.moment_of_inertia * tw / n, rel=1e-12)
+    assert res["Tw"].value == pytest.approx(shape.moment_of_inertia * tw / n, rel=1e-12)
     snap = feed(obs.GranularTemperature(slabs=slabs, mean="snapshot"), scene,
                 states).result(cut=0)
-    assert snap["T_x"].value == pytest.approx(1.5 * np.sum(fx ** 2) / (n - slabs),
+    assert snap["Tx"].value == pytest.approx(1.5 * np.sum(fx ** 2) / (n - slabs),
                                               rel=1e-12)
-    assert snap["T_x"].value < 0.9 * res["T_x"].value
+    assert snap["Tx"].value < 0.9 * res["Tx"].value
 
 
 def test_disks_have_two_degrees_of_freedom():
@@ -201,14 +201,14 @@ def test_disks_have_two_degrees_of_freedom():
     st = make_state(pos, rng.normal(size=(n, 2)), omegas=rng.normal(size=n), box=(10, 10))
     o = feed(obs.GranularTemperature(mean="imposed"), scene, [st, st])
     r = o.result(cut=0)
-    assert r["T"].value == pytest.approx(0.5 * (r["T_x"].value + r["T_y"].value))
-    assert "T_w" not in r and "T_w_over_T" not in r         # disks do not spin
+    assert r["T"].value == pytest.approx(0.5 * (r["Tx"].value + r["Ty"].value))
+    assert "Tw" not in r and "Tw_over_T" not in r         # disks do not spin
     assert not obs.OrientationalOrder().applies_to(scene)
     assert [type(x).__name__ for x in obs.paper(scene)] == [
         type(x).__name__ for x in obs.paper()
         if type(x).__name__ not in ("OrientationalOrder", "MeanAngularVelocity")]
     d = feed(obs.VelocityDistribution(), scene, [st, st]).result(cut=0)
-    assert sorted(d) == ["kurtosis_x", "kurtosis_y", "skewness_x", "skewness_y"]
+    assert sorted(d) == ["kurtosis_vx", "kurtosis_vy", "skewness_vx", "skewness_vy"]
 
 
 def test_velocity_distribution_moments_of_gaussian_and_uniform_fields():
@@ -228,14 +228,14 @@ def test_velocity_distribution_moments_of_gaussian_and_uniform_fields():
     g = feed(obs.VelocityDistribution(), scene, states(lambda s: rng.normal(size=s)))
     r = g.result(cut=0)
     total = n * snaps
-    for c in "xyw":
+    for c, name in (("x", "vx"), ("y", "vy"), ("w", "w")):
         # Gaussian: sd of the sample skewness sqrt(6 / N_tot) = 0.017, of the excess
         # kurtosis sqrt(24 / N_tot) = 0.035 (N_tot = 20000); 5 sd bounds
-        assert abs(r[f"skewness_{c}"].value) < 5 * math.sqrt(6 / total)
-        assert abs(r[f"kurtosis_{c}"].value) < 5 * math.sqrt(24 / total)
+        assert abs(r[f"skewness_{name}"].value) < 5 * math.sqrt(6 / total)
+        assert abs(r[f"kurtosis_{name}"].value) < 5 * math.sqrt(24 / total)
         # the error from 40 snapshots is itself uncertain by ~50 % (10 blocks); it must
         # be of the order of sqrt(24 / N_tot), not of one snapshot's sqrt(24 / n) = 0.22
-        assert 0.3 * math.sqrt(24 / total) < r[f"kurtosis_{c}"].error < 3 * math.sqrt(24 / total)
+        assert 0.3 * math.sqrt(24 / total) < r[f"kurtosis_{name}"].error < 3 * math.sqrt(24 / total)
         hist = g.histograms(cut=0)[f"f_{c}"]
         pdf = np.exp(-hist.centres ** 2 / 2) / math.sqrt(2 * math.pi)
         assert np.max(np.abs(hist.density - pdf)) < 0.03     # bins of 0.25: sd <= 0.018
@@ -244,12 +244,12 @@ def test_velocity_distribution_moments_of_gaussian_and_uniform_fields():
     # about the imposed profile and about the run's means (N_tot values: no shrinkage)
     for mean in ("imposed", "run"):
         ru = feed(obs.VelocityDistribution(mean=mean), scene, uniform).result(cut=0)
-        assert ru["kurtosis_x"].value == pytest.approx(-1.2, abs=0.015)
+        assert ru["kurtosis_vx"].value == pytest.approx(-1.2, abs=0.015)
         assert ru["kurtosis_w"].value == pytest.approx(-1.2, abs=0.015)
     # each snapshot's slab means of ~50 bodies pull a non-Gaussian kurtosis to the
     # Gaussian by ~2 / n_b; omega about each snapshot's mean of N: -1.2 (1 - 2 / N)
     rl = feed(obs.VelocityDistribution(mean="snapshot"), scene, uniform).result(cut=0)
-    assert rl["kurtosis_x"].value == pytest.approx(-1.2 * (1 - 2 * 10 / n), abs=0.015)
+    assert rl["kurtosis_vx"].value == pytest.approx(-1.2 * (1 - 2 * 10 / n), abs=0.015)
     assert rl["kurtosis_w"].value == pytest.approx(-1.2 * (1 - 2 / n), abs=0.015)
 
 
@@ -294,14 +294,15 @@ def test_stress_from_a_synthetic_log_and_a_hand_made_state():
     for ab in ("xx", "xy", "yx", "yy"):
         assert r[f"P_col_{ab}"].value == pytest.approx(col[ab], rel=1e-12)
         total = col[ab] + kin["xy" if ab == "yx" else ab]
-        assert r[f"P_{ab}"].value == pytest.approx(total, rel=1e-12)
-    p = 0.5 * (r["P_xx"].value + r["P_yy"].value)
+        name = {"xx": "sxx", "yy": "syy"}.get(ab, f"P_{ab}")  # the published P_xx, P_yy
+        assert r[name].value == pytest.approx(total, rel=1e-12)
+    p = 0.5 * (r["sxx"].value + r["syy"].value)
     assert r["p"].value == pytest.approx(p, rel=1e-9)
-    assert r["s_xy"].value == pytest.approx(-r["P_xy"].value, rel=1e-9)
-    assert r["shear_stress_over_p"].value == pytest.approx(
+    assert r["sxy"].value == pytest.approx(-r["P_xy"].value, rel=1e-9)
+    assert r["sxy_over_p"].value == pytest.approx(
         -0.5 * (r["P_xy"].value + r["P_yx"].value) / p, rel=1e-9)
-    assert r["normal_stress_difference"].value == pytest.approx(
-        (r["P_xx"].value - r["P_yy"].value) / p, rel=1e-9)
+    assert r["N1_over_p"].value == pytest.approx(
+        (r["sxx"].value - r["syy"].value) / p, rel=1e-9)
     sxy, syx = -r["P_xy"].value, -r["P_yx"].value
     assert r["antisymmetry"].value == pytest.approx(2 * (sxy - syx) / (sxy + syx), rel=1e-9)
     # the synthetic log is not symmetric: xy and yx differ
@@ -320,14 +321,14 @@ def test_dissipation_and_energy_balance_from_synthetic_data():
     loss = np.array([1.5, 2.5])
     log = make_log([0.5, 1.0], [0, 1], [2, 3], imp, sep, loss)
     d = feed(obs.Dissipation(), sheared_scene(), [st, st], [log], duration=dt)
-    assert d.result(cut=0)["Gamma"].value == pytest.approx(4.0 / (area * dt))
+    assert d.result(cut=0)["dissipation"].value == pytest.approx(4.0 / (area * dt))
     e = feed(obs.EnergyBalance(), sheared_scene(), [st, st], [log], duration=dt)
     r = e.result(cut=0)
     assert r["shear_work"].value == pytest.approx(4.0 / (area * dt))
-    assert r["ratio"].value == pytest.approx(1.0)
+    assert r["energy_balance"].value == pytest.approx(1.0)
     for scene in (sheared_scene(rate=0.0), sheared_scene(e=1.0)):   # undefined: nan
         e = feed(obs.EnergyBalance(), scene, [st, st], [log], duration=dt)
-        assert math.isnan(e.result(cut=0)["ratio"].value)
+        assert math.isnan(e.result(cut=0)["energy_balance"].value)
 
 
 def test_heights_at_collisions_replay_the_free_flight_exactly():
@@ -375,7 +376,7 @@ def test_profiles_sum_to_the_box_values():
         sp = p.series()[f"c{ab}"].mean(axis=1)
         np.testing.assert_allclose(sp, s.series()[f"col_{ab}"], rtol=1e-12, atol=1e-15)
     # the slabs' temperatures, weighted by their bodies, give the box temperature
-    tx_box = feed(obs.GranularTemperature(slabs=slabs), scene, states).result(cut=0)["T_x"]
+    tx_box = feed(obs.GranularTemperature(slabs=slabs), scene, states).result(cut=0)["Tx"]
     bodies = rp["area_fraction"].value * p.slab_area / scene.shape.area
     assert np.sum(rp["T_x"].value * bodies) / n == pytest.approx(tx_box.value, rel=1e-12)
     assert rp["v_x"].value.shape == (slabs,)
@@ -479,19 +480,19 @@ def test_sheared_dumbbells_satisfy_the_energy_balance():
     observables = obs.paper()
     obs.observe(sim, observables, duration=60.0, every=0.5)
     res = obs.collect(observables)
-    bal = res["energy_balance"]["ratio"]
+    bal = res["energy_balance"]["energy_balance"]
     # the engine satisfies the balance to ~0.2 %; the estimate's own error is ~0.6 %
     assert abs(bal.value - 1.0) < 4.0 * bal.error
     assert abs(bal.value - 1.0) < 0.03
     assert 0.0 < bal.error < 0.03
     st = res["stress"]
-    assert st["s_xy"].value > 0 and st["P_xy"].value < 0    # the sign convention
+    assert st["sxy"].value > 0 and st["P_xy"].value < 0    # the sign convention
     assert abs(st["antisymmetry"].value) < 4 * st["antisymmetry"].error + 0.01
     order = res["order"]
     # dumbbells align between the flow direction and the extensional axis (pi/4)
     assert 0.05 < order["S"].value < 0.6
     assert 0.0 < order["theta_p"].value < math.pi / 4
-    w = res["angular_velocity"]["omega"].value
+    w = res["angular_velocity"]["omega_mean"].value
     assert -0.6 < w < 0.0                              # the paper: about -0.5 or weaker
     prof = res["profiles"]
     y = prof["y"].value - end.box[1] / 2
@@ -502,8 +503,8 @@ def test_sheared_dumbbells_satisfy_the_energy_balance():
     assert np.polyfit(y, prof["v_x"].value, 1)[0] == pytest.approx(1.0, abs=0.1)
     summary = {f"{name}.{k}": res[name][k] for name, k in [
         ("order", "S"), ("order", "theta_p"), ("temperature", "T"),
-        ("collision_frequency", "nu"), ("stress", "p"), ("stress", "shear_stress_over_p"),
-        ("angular_velocity", "omega"), ("energy_balance", "ratio")]}
+        ("collision_frequency", "nu"), ("stress", "p"), ("stress", "sxy_over_p"),
+        ("angular_velocity", "omega_mean"), ("energy_balance", "energy_balance")]}
     print("\n" + "\n".join(f"{k} = {v}" for k, v in summary.items()))
 
 
@@ -561,6 +562,6 @@ def test_energy_balance_in_steady_shear(aspect, phi):
     # the log's dissipation is the law's in every sample (each a sum of ~1e4 collision
     # losses, each exact to ~1e-13 relative), so the ratio above is also shear work /
     # the law's dissipation
-    gamma, gamma_law = balance.series()["Gamma"], by_law.series()["Gamma_law"]
+    gamma, gamma_law = balance.series()["dissipation"], by_law.series()["Gamma_law"]
     assert len(gamma) == len(gamma_law) >= 100
     np.testing.assert_allclose(gamma_law, gamma, rtol=1e-10)

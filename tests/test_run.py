@@ -10,7 +10,7 @@ import re
 import pytest
 
 import granflow as gf
-from granflow.results import NAMES
+from granflow.results import ORDER
 
 REQUIRED = ("S", "theta_p", "T", "Tx", "Ty", "Tw", "nu", "p", "sxx", "syy", "sxy", "syx",
             "sxy_over_p", "N1_over_p", "omega_mean", "dissipation", "energy_balance")
@@ -27,7 +27,7 @@ def test_run_gives_every_named_result_with_an_error():
     sim = gf.Simulation(scene, state)
     res = sim.run(strain=4, equilibrate=2, sample_every=0.1, progress=False)
     assert res is sim.results
-    assert set(NAMES) == set(res)                      # the paper's set gives them all
+    assert set(ORDER) == set(res)                      # the paper's set gives them all
     s = res.summary()
     for name in REQUIRED:
         assert math.isfinite(s[name]) and s[f"{name}_err"] >= 0, name

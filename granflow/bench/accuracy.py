@@ -30,7 +30,7 @@ slow down without bound where collisions crowd (each body collides at most once 
 step). Cost is CPU time (``time.process_time``: the machine is shared, so wall time measures
 the neighbours too; both are reported) of the whole run including its own
 equilibration, and ``speed`` = strain run per CPU second. Measured results: S, T, p,
-nu and s_xy / p (``granflow.results.NAMES``), from the observables
+nu and s_xy / p (``sxy_over_p``, ``granflow.results``), from the observables
 ``OrientationalOrder``, ``GranularTemperature``, ``CollisionFrequency`` and ``Stress``
 sampled every ``SAMPLE_EVERY``; errors by blocking after the MSER cut
 (``granflow.statistics``). Compilation is excluded: each integrator and scene type is

@@ -14,7 +14,7 @@ import json
 from ..state import ARRAYS
 
 FORMAT = "granflow-run"
-VERSION = 1
+VERSION = 2  # 2: the observables store their results under the public names
 
 STATE_UNITS = {name: units for name, (units, _) in ARRAYS.items()}
 

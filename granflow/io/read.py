@@ -11,7 +11,7 @@ import numpy as np
 from ..boundaries import from_dict as boundary_from_dict
 from ..errors import GranflowError
 from ..observables import Histogram
-from ..results import NAMES, Results
+from ..results import ORDER, Results
 from ..rules import from_dict as rule_from_dict
 from ..scene import Scene
 from ..shapes import from_dict as shape_from_dict
@@ -19,6 +19,22 @@ from ..state import ARRAYS, State
 from ..statistics import Estimate
 from .errors import RunFileError
 from .layout import FORMAT, VERSION, loads
+
+
+#: result keys of the built-in observables in run files of format 1 -> today's (the
+#: public names, which the observables publish themselves since format 2)
+LEGACY_KEYS = {
+    "temperature": {"T_x": "Tx", "T_y": "Ty", "T_w": "Tw", "T_x_over_T": "Tx_over_T",
+                    "T_y_over_T": "Ty_over_T", "T_w_over_T": "Tw_over_T"},
+    "stress": {"P_xx": "sxx", "P_yy": "syy", "s_xy": "sxy", "s_yx": "syx",
+               "shear_stress_over_p": "sxy_over_p", "normal_stress_difference": "N1_over_p"},
+    "angular_velocity": {"omega": "omega_mean"},
+    "dissipation": {"Gamma": "dissipation"},
+    "energy_balance": {"ratio": "energy_balance", "Gamma": "dissipation"},
+    "velocity_distribution": {"skewness_x": "skewness_vx", "skewness_y": "skewness_vy",
+                              "kurtosis_x": "kurtosis_vx", "kurtosis_y": "kurtosis_vy"},
+    "ratios": {"s_xy_over_p_sqrt_1me2": "sxy_over_p_sqrt_1me2"},
+}
 
 
 @contextlib.contextmanager
@@ -75,13 +91,15 @@ def load(path):
     ``granflow.resume(path)`` continues the run)."""
     with open_run(path) as f:
         estimates, units = {}, {}
-        order = {name: k for k, name in enumerate(NAMES)}
+        order = {name: k for k, name in enumerate(ORDER)}
+        renamed = LEGACY_KEYS if int(f.attrs["format_version"]) < 2 else {}
         for name, ds in sorted(f["results"].items(), key=lambda kv: order.get(kv[0], 1e9)):
             estimates[name] = Estimate.from_hdf5(ds)
             units[name] = str(ds.attrs["units"])
         raw, hists = {}, {}
         for name, g in f["observables"].items():
-            raw[name] = {k: Estimate.from_hdf5(ds) for k, ds in g["results"].items()}
+            raw[name] = {renamed.get(name, {}).get(k, k): Estimate.from_hdf5(ds)
+                         for k, ds in g["results"].items()}
             if "histograms" in g:
                 hists[name] = {
                     k: Histogram(h["edges"][()], h["density"][()], h["error"][()],

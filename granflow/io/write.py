@@ -19,9 +19,9 @@ def _flat(group, data):
         group.create_dataset(key, data=np.asarray(value))
 
 
-def _results(group, results):
+def _results(group, results, observables):
     for name, est in results.items():
-        obs, key, description = locate(name)
+        obs, key, description = locate(name, observables)
         est.to_hdf5(group, name, results.units[name], observable=obs, key=key,
                     description=description)
 
@@ -82,7 +82,7 @@ def write_run(path, record):
         rg = f.create_group("results")
         og = f.create_group("observables")
         if results is not None:
-            _results(rg, results)
+            _results(rg, results, record.observables)
             cut = int(results.info["cut"])
             for o in record.observables:
                 if o.n_samples:

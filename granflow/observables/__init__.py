@@ -23,8 +23,9 @@ from .temperature import GranularTemperature
 from .velocity_distribution import VelocityDistribution
 
 BUILTIN = {cls.__name__: cls for cls in (
-    OrientationalOrder, GranularTemperature, VelocityDistribution, CollisionFrequency,
-    Stress, Dissipation, MeanAngularVelocity, Profiles, PaperRatios, EnergyBalance)}
+    OrientationalOrder, GranularTemperature, CollisionFrequency, Stress,
+    MeanAngularVelocity, Dissipation, EnergyBalance, VelocityDistribution, PaperRatios,
+    Profiles)}
 
 
 def paper(scene=None):
@@ -39,9 +40,7 @@ def paper(scene=None):
     Returns
     -------
     list of Observable"""
-    full = [OrientationalOrder(), GranularTemperature(), VelocityDistribution(),
-            CollisionFrequency(), Stress(), Dissipation(), MeanAngularVelocity(),
-            Profiles(), PaperRatios(), EnergyBalance()]
+    full = [cls() for cls in BUILTIN.values()]
     return [o for o in full if scene is None or o.applies_to(scene)]
 
 

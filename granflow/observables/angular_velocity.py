@@ -20,7 +20,10 @@ class MeanAngularVelocity(Observable):
 
     name = "angular_velocity"
     needs = "snapshots"
-    units = {"omega": ANGULAR_VELOCITY}
+    units = {"omega_mean": ANGULAR_VELOCITY}
+    published = {"omega_mean": "mean angular velocity (ccw positive)",
+                 "omega_scaled": "<omega> / (-shear_rate / 2)"}
+    renamed_series = {"omega": "omega_mean"}
 
     def applies_to(self, scene):
         """Only bodies with an orientation (``Shape.oriented``)."""
@@ -28,13 +31,13 @@ class MeanAngularVelocity(Observable):
 
     def sample(self, state):
         super().sample(state)
-        self._record(omega=float(np.mean(state.angular_velocities)))
+        self._record(omega_mean=float(np.mean(state.angular_velocities)))
 
     def result(self, cut="auto"):
         self._check_samples()
         out = self._means(cut)
         g = self.scene.boundary.shear_rate
-        w = out["omega"]
+        w = out["omega_mean"]
         if g != 0.0:
             out["omega_scaled"] = attrs.evolve(w, value=w.value / (-0.5 * g),
                                                error=w.error / (0.5 * abs(g)))

@@ -72,6 +72,13 @@ class Observable(abc.ABC):
         Class attribute: "snapshots", "log" or "both": what the driver feeds it.
     units : dict
         Class attribute: series and result keys -> units string.
+    published : dict or None
+        Class attribute: the scalar results that ``Results`` shows under their own key
+        (``res["T"]``, ``granflow summary``, target errors), key -> one-line
+        description, in display order; the other keys stay in
+        ``Results.observables``. None (the default): every scalar result is published,
+        as ``key`` if it equals ``name``, else as ``"<name>.<key>"``
+        (``granflow.results``).
     """
 
     component_kind = "observable"  # what granflow.registry files it under
@@ -79,6 +86,9 @@ class Observable(abc.ABC):
     name: ClassVar[str] = "observable"
     needs: ClassVar[str] = "snapshots"
     units: ClassVar[Mapping[str, str]] = {}
+    published: ClassVar[Mapping[str, str] | None] = None
+    #: series keys of older run files -> today's (``restore`` reads them)
+    renamed_series: ClassVar[Mapping[str, str]] = {}
 
     # -- protocol ---------------------------------------------------------------------
     def start(self, scene, state):
@@ -206,6 +216,7 @@ class Observable(abc.ABC):
         for name, value in data.items():
             kind, _, key = name.partition("/")
             if kind == "series":
+                key = self.renamed_series.get(key, key)
                 arr = np.asarray(value, dtype=float)
                 self._series[key] = [float(x) for x in arr] if arr.ndim == 1 else list(arr)
             elif kind == "histograms":

@@ -17,8 +17,10 @@ class Dissipation(Observable):
 
     name = "dissipation"
     needs = "log"
-    units = {"Gamma": DISSIPATION}
+    units = {"dissipation": DISSIPATION}
+    published = {"dissipation": "energy lost in collisions per area and time, Gamma"}
+    renamed_series = {"Gamma": "dissipation"}
 
     def collisions(self, log, duration):
         super().collisions(log, duration)
-        self._record(Gamma=dissipation_rate(log, self.area, duration))
+        self._record(dissipation=dissipation_rate(log, self.area, duration))

@@ -25,8 +25,11 @@ class EnergyBalance(Observable):
     """Shear work against dissipation (no parameters)."""
 
     name = "energy_balance"
+    published = {"shear_work": "-shear_rate (P^k_xy + P^c_yx)",
+                 "energy_balance": "shear work / dissipation (1 if steady)"}
+    renamed_series = {"Gamma": "dissipation"}
     needs = "both"
-    units = {"shear_work": DISSIPATION, "Gamma": DISSIPATION,
+    units = {"shear_work": DISSIPATION, "dissipation": DISSIPATION,
              "shear_work_kinetic": DISSIPATION, "shear_work_collisional": DISSIPATION}
 
     def sample(self, state):
@@ -39,7 +42,7 @@ class EnergyBalance(Observable):
         super().collisions(log, duration)
         _, _, yx, _ = collisional_stress(log, self.area, duration)
         self._record(shear_work_collisional=-self.scene.boundary.shear_rate * yx,
-                     Gamma=dissipation_rate(log, self.area, duration))
+                     dissipation=dissipation_rate(log, self.area, duration))
 
     def result(self, cut="auto"):
         self._check_samples()
@@ -50,7 +53,8 @@ class EnergyBalance(Observable):
         out["shear_work"] = mean_with_error(w, c)
         dissipative = getattr(self.scene.rule, "dissipative", True)
         if self.scene.boundary.shear_rate == 0.0 or not dissipative:
-            out["ratio"] = nan_estimate(len(w) - c, c)
+            out["energy_balance"] = nan_estimate(len(w) - c, c)
         else:
-            out["ratio"] = function_of_means(lambda a, b: a / b, [w, s["Gamma"]], c)
+            out["energy_balance"] = function_of_means(lambda a, b: a / b,
+                                                      [w, s["dissipation"]], c)
         return out

@@ -18,6 +18,7 @@ class CollisionFrequency(Observable):
     name = "collision_frequency"
     needs = "log"
     units = {"nu": RATE}
+    published = {"nu": "collisions per body per unit time"}
 
     def collisions(self, log, duration):
         super().collisions(log, duration)

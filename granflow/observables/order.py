@@ -47,6 +47,9 @@ class OrientationalOrder(Observable):
     name = "order"
     needs = "snapshots"
     units = {"theta_p": ANGLE, "theta_p_snapshot": ANGLE}
+    published = {"S": "orientational order parameter (largest eigenvalue of <Q>)",
+                 "theta_p": "angle of the director (eigenvector of <Q>)",
+                 "Q_xx": "order tensor <cos 2 theta>", "Q_xy": "order tensor <sin 2 theta>"}
 
     @property
     def edges(self):

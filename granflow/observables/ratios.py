@@ -8,7 +8,7 @@ the restitution e (``scene.rule.e``) and the shear rate gamma:
     nu_over_phi_sqrtT      = nu / (phi sqrt T)                       (figures 9b, 10)
     p_over_T               = p / T                                   (figures 11a, 12)
     p_over_nu_sqrtT        = p / (nu sqrt T)                         (figure 11b)
-    s_xy_over_p_sqrt_1me2  = s_xy / (p sqrt(1 - e^2))                (figure 13b)
+    sxy_over_p_sqrt_1me2   = s_xy / (p sqrt(1 - e^2))                (figure 13b)
     D_prime                = s_xy gamma / ((1 - e^2) phi^2 T^(3/2))  (figure 15a)
     D_double_prime         = s_xy gamma / ((1 - e^2) phi nu T)       (figure 15b)
 
@@ -35,7 +35,7 @@ from .kinematics import (kinetic_stress_series, restitution, temperature_series,
                          total_temperature)
 
 KEYS = ("T_phi2_1me2", "nu_over_phi_sqrtT", "p_over_T", "p_over_nu_sqrtT",
-        "s_xy_over_p_sqrt_1me2", "D_prime", "D_double_prime")
+        "sxy_over_p_sqrt_1me2", "D_prime", "D_double_prime")
 
 
 @attrs.define(eq=False, slots=False)
@@ -53,6 +53,11 @@ class PaperRatios(SlabObservable):
     """
 
     name = "ratios"
+    published = {"T_phi2_1me2": "T phi^2 (1 - e^2)", "nu_over_phi_sqrtT": "nu / (phi sqrt T)",
+                 "p_over_T": "p / T", "p_over_nu_sqrtT": "p / (nu sqrt T)",
+                 "sxy_over_p_sqrt_1me2": "sxy / (p sqrt(1 - e^2))",
+                 "D_prime": "sxy gamma / ((1 - e^2) phi^2 T^1.5)",
+                 "D_double_prime": "sxy gamma / ((1 - e^2) phi nu T)"}
     needs = "both"
 
     def collisions(self, log, duration):
@@ -80,7 +85,7 @@ class PaperRatios(SlabObservable):
             "nu_over_phi_sqrtT": fm(lambda n, t: n / (phi * math.sqrt(t)), [nu, T], c),
             "p_over_T": fm(lambda pp, t: pp / t, [p, T], c),
             "p_over_nu_sqrtT": fm(lambda pp, n, t: pp / (n * math.sqrt(t)), [p, nu, T], c),
-            "s_xy_over_p_sqrt_1me2": fm(lambda sx, pp: sx / (pp * math.sqrt(q)), [sxy, p], c),
+            "sxy_over_p_sqrt_1me2": fm(lambda sx, pp: sx / (pp * math.sqrt(q)), [sxy, p], c),
             "D_prime": fm(lambda sx, t: sx * g / (q * phi ** 2 * t ** 1.5), [sxy, T], c),
             "D_double_prime": fm(lambda sx, n, t: sx * g / (q * phi * n * t), [sxy, nu, T], c),
         }

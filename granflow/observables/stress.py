@@ -54,13 +54,19 @@ class Stress(SlabObservable):
     """
 
     name = "stress"
+    published = {"p": "pressure (P_xx + P_yy) / 2",
+                 "sxx": "normal stress P_xx (kinetic + collisional)",
+                 "syy": "normal stress P_yy (kinetic + collisional)",
+                 "sxy": "shear stress -P_xy", "syx": "shear stress -P_yx",
+                 "shear_stress": "(sxy + syx) / 2",
+                 "sxy_over_p": "(sxy + syx) / (2 p)", "N1_over_p": "(sxx - syy) / p",
+                 "antisymmetry": "2 (sxy - syx) / (sxy + syx)"}
     needs = "both"
 
     def unit(self, key):
         if key.startswith("slab_"):
             return super().unit(key)
-        return "1" if key in ("shear_stress_over_p", "normal_stress_difference",
-                              "antisymmetry") else STRESS
+        return "1" if key in ("sxy_over_p", "N1_over_p", "antisymmetry") else STRESS
 
     def collisions(self, log, duration):
         super().collisions(log, duration)
@@ -80,14 +86,15 @@ class Stress(SlabObservable):
         tot = total_components(s)
         for k in COMPONENTS:
             out[f"P_{k}"] = mean_with_error(tot[k], c)
+        out["sxx"], out["syy"] = out.pop("P_xx"), out.pop("P_yy")   # P_xx and P_yy
         xx, xy, yx, yy = (tot[k] for k in COMPONENTS)
         out["p"] = function_of_means(lambda a, d: 0.5 * (a + d), [xx, yy], c)
-        out["s_xy"] = function_of_means(lambda b: -b, [xy], c)
-        out["s_yx"] = function_of_means(lambda b: -b, [yx], c)
+        out["sxy"] = function_of_means(lambda b: -b, [xy], c)
+        out["syx"] = function_of_means(lambda b: -b, [yx], c)
         out["shear_stress"] = function_of_means(lambda b, cc: -0.5 * (b + cc), [xy, yx], c)
-        out["shear_stress_over_p"] = function_of_means(
+        out["sxy_over_p"] = function_of_means(
             lambda a, b, cc, d: -(b + cc) / (a + d), [xx, xy, yx, yy], c)
-        out["normal_stress_difference"] = function_of_means(
+        out["N1_over_p"] = function_of_means(
             lambda a, d: 2.0 * (a - d) / (a + d), [xx, yy], c)
         out["antisymmetry"] = function_of_means(
             lambda b, cc: 2.0 * (b - cc) / (b + cc), [xy, yx], c)

@@ -36,14 +36,17 @@ class GranularTemperature(SlabObservable):
 
     name = "temperature"
     needs = "snapshots"
-    units = {"T_x": TEMPERATURE, "T_y": TEMPERATURE, "T_w": TEMPERATURE, "T": TEMPERATURE}
+    units = {"Tx": TEMPERATURE, "Ty": TEMPERATURE, "Tw": TEMPERATURE, "T": TEMPERATURE}
+    published = {"T": "granular temperature (T_x + T_y + T_w) / 3 (disks: (T_x + T_y) / 2)",
+                 "Tx": "m <v'_x^2>", "Ty": "m <v'_y^2>", "Tw": "I <omega'^2>",
+                 "Tx_over_T": "T_x / T", "Ty_over_T": "T_y / T", "Tw_over_T": "T_w / T"}
 
     def derived_series(self, cut="auto"):
-        """T_x, T_y, (T_w,) T per sample, about the means of the samples after ``cut``."""
+        """Tx, Ty, (Tw,) T per sample, about the means of the samples after ``cut``."""
         c = self.resolve_cut(cut)
         tx, ty, tw = temperature_series(self.slab_series(), self.scene.shape, self.mean, c)
         oriented = self.scene.shape.oriented
-        return {"T_x": tx, "T_y": ty, **({"T_w": tw} if oriented else {}),
+        return {"Tx": tx, "Ty": ty, **({"Tw": tw} if oriented else {}),
                 "T": total_temperature(tx, ty, tw, oriented)}
 
     def result(self, cut="auto"):

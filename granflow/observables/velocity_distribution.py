@@ -55,6 +55,11 @@ class VelocityDistribution(SlabObservable):
     extent: float = attrs.field(default=5.0, converter=float)
 
     name = "velocity_distribution"
+    published = {"skewness_vx": "skewness of v'_x", "skewness_vy": "skewness of v'_y",
+                 "skewness_w": "skewness of omega'",
+                 "kurtosis_vx": "excess kurtosis of v'_x",
+                 "kurtosis_vy": "excess kurtosis of v'_y",
+                 "kurtosis_w": "excess kurtosis of omega'"}
     needs = "snapshots"
     powers = 4
 
@@ -128,9 +133,10 @@ class VelocityDistribution(SlabObservable):
         for k in self.components:
             m = [central_sums(slab, self.mean, c, PREFIXES[k], p).sum(axis=1)
                  for p in (2, 3, 4)]
-            out[f"skewness_{k}"] = function_of_means(
+            name = "w" if k == "w" else "v" + k
+            out[f"skewness_{name}"] = function_of_means(
                 lambda a, b, _, cnt: (b / cnt) / (a / cnt) ** 1.5, [*m, n], c)
-            out[f"kurtosis_{k}"] = function_of_means(
+            out[f"kurtosis_{name}"] = function_of_means(
                 lambda a, _, d, cnt: (d / cnt) / (a / cnt) ** 2 - 3.0, [*m, n], c)
         return out
 
