@@ -20,15 +20,16 @@ from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
 from .state import State
-from . import equilibration, io, observables, statistics, testing
+from . import equilibration, io, observables, plots, statistics, testing
 
 from ._version import __version__
 
 __all__ = [
     "Body", "Boundary", "CollisionLog", "CollisionRule", "Disk", "EventDriven",
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
-    "NoSteadyStateWarning", "NormalRestitution", "OverlapError", "ParameterError", "Periodic", "Results",
-    "Retrospective",
-    "RunFileError", "Scene", "Shape", "Simulation", "State", "TCModel", "equilibration",
-    "initial_state", "io", "load", "resume", "observables", "register", "statistics", "testing", "time_to_contact",
+    "NormalRestitution", "NoSteadyStateWarning", "OverlapError", "ParameterError",
+    "Periodic", "Results", "Retrospective", "RunFileError", "Scene", "Shape",
+    "Simulation", "State", "TCModel", "equilibration", "initial_state", "io", "load",
+    "observables", "plots", "register", "resume", "statistics", "testing",
+    "time_to_contact",
 ]
