@@ -93,14 +93,16 @@ class Results(Mapping):
     ``collisions`` during the measurement, measured ``strain``, ``wall_s`` wall-clock
     seconds of the whole run, plus how equilibration and stopping went),
     ``observables`` (observable name -> its full ``result()`` dict, profiles included),
-    ``histograms`` (observable name -> key -> ``Histogram``) and ``path`` (the HDF5
-    file the results belong to, or None).
+    ``histograms`` (observable name -> key -> ``Histogram``), ``path`` (the HDF5
+    file the results belong to, or None), and what was measured: ``scene`` (the
+    ``Scene``), ``n_bodies``, ``area_fraction`` and ``seed`` (each None where unknown).
     """
 
-    __slots__ = ("_estimates", "units", "info", "observables", "histograms", "path")
+    __slots__ = ("_estimates", "units", "info", "observables", "histograms", "path",
+                 "scene", "n_bodies", "area_fraction", "seed")
 
     def __init__(self, estimates, units, info, observables=None, histograms=None,
-                 path=None):
+                 path=None, scene=None, n_bodies=None, area_fraction=None, seed=None):
         def freeze(d):
             return MappingProxyType(dict(d or {}))
 
@@ -110,13 +112,19 @@ class Results(Mapping):
                                                     (observables or {}).items()})),
                             ("histograms", freeze({k: freeze(v) for k, v in
                                                    (histograms or {}).items()})),
-                            ("path", None if path is None else str(path))):
+                            ("path", None if path is None else str(path)),
+                            ("scene", scene),
+                            ("n_bodies", None if n_bodies is None else int(n_bodies)),
+                            ("area_fraction", None if area_fraction is None
+                             else float(area_fraction)),
+                            ("seed", None if seed is None else int(seed))):
             object.__setattr__(self, name, value)
 
     @classmethod
-    def from_observables(cls, observables, info, cut="auto", path=None):
+    def from_observables(cls, observables, info, cut="auto", path=None, **measured):
         """Results of started ``observables`` with one common steady-state cut (the
-        largest MSER cut of all, as ``granflow.observables.collect``)."""
+        largest MSER cut of all, as ``granflow.observables.collect``); ``measured``:
+        ``scene``, ``n_bodies``, ``area_fraction``, ``seed``."""
         sampled = [o for o in observables if o.n_samples > 0]
         if isinstance(cut, str):
             cut = max([o.resolve_cut(cut) for o in sampled] or [0])
@@ -133,7 +141,7 @@ class Results(Mapping):
                 units[name] = o.unit(key)
         hists = {o.name: o.histograms(cut) for o in sampled}
         return cls(estimates, units, {**info, "cut": int(cut)}, raw,
-                   {k: v for k, v in hists.items() if v}, path)
+                   {k: v for k, v in hists.items() if v}, path, **measured)
 
     def __setattr__(self, name, value):
         raise AttributeError("Results are read-only")

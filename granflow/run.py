@@ -366,7 +366,12 @@ class Run:
                 {k: v for k, v in unmet.items() if v}}
 
     def _results(self):
-        return Results.from_observables(self.observables, self.info(), path=self.out)
+        sim = self.simulation
+        state = sim.state
+        phi = state.n * sim.scene.shape.area / float(state.box[0] * state.box[1])
+        return Results.from_observables(self.observables, self.info(), path=self.out,
+                                        scene=sim.scene, n_bodies=state.n,
+                                        area_fraction=phi, seed=self.settings.seed)
 
     def record(self, results=None):
         """The ``RunRecord`` of the run as it stands (``results``: its current

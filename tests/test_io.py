@@ -177,3 +177,15 @@ def test_observable_state_round_trips_exactly():
         assert fresh.n_samples == o.n_samples
         for key, series in o.series().items():
             np.testing.assert_array_equal(series, fresh.series()[key])
+
+
+def test_results_say_what_was_measured(tmp_path):
+    scene, state = scene_and_state()
+    sim = gf.Simulation(scene, state)
+    res = sim.run(strain=0.5, equilibrate=0.2, out=tmp_path / "r.h5", progress=False,
+                  seed=7)
+    phi = state.n * scene.shape.area / float(np.prod(state.box))
+    for r in (res, gf.load(tmp_path / "r.h5")):
+        assert r.scene.to_dict() == scene.to_dict()
+        assert r.n_bodies == state.n and r.seed == 7
+        assert r.area_fraction == pytest.approx(phi, rel=1e-12)

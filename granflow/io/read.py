@@ -107,7 +107,11 @@ def load(path):
                                  str(h["edges"].attrs["units"]))
                     for k, h in g["histograms"].items()}
         info = loads(f.attrs["info"])
-    return Results(estimates, units, info, raw, hists, path=os.fspath(path))
+        seed = f.attrs.get("seed")
+        return Results(estimates, units, info, raw, hists, path=os.fspath(path),
+                       scene=scene_of(f), n_bodies=int(f.attrs["n_bodies"]),
+                       area_fraction=float(f.attrs["area_fraction"]),
+                       seed=None if seed is None else int(seed))
 
 
 def stored_state(path):
