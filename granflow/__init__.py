@@ -20,6 +20,7 @@ from .scene import Scene
 from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
 from .state import State
+from .study import Study, StudyResults, load_study
 from . import equilibration, io, observables, plots, statistics, testing
 
 from ._version import __version__
@@ -29,7 +30,7 @@ __all__ = [
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
     "NormalRestitution", "NoSteadyStateWarning", "OverlapError", "ParameterError",
     "Periodic", "Results", "Retrospective", "RunFileError", "Scene", "Shape",
-    "Simulation", "State", "TCModel", "equilibration", "initial_state", "io", "load",
-    "observables", "plots", "register", "resume", "statistics", "testing",
-    "time_to_contact",
+    "Simulation", "State", "Study", "StudyResults", "TCModel", "equilibration",
+    "initial_state", "io", "load", "load_study", "observables", "plots", "register",
+    "resume", "statistics", "testing", "time_to_contact",
 ]

@@ -10,6 +10,11 @@ granflow summary run.h5 [--json]: what the file holds (scene, status) and every 
 granflow snapshot run.h5 -o snap.png: the bodies, to scale, with their images.
 granflow profiles run.h5 -o prof.png: profiles across the channel (figure 3).
 granflow bench: speed benchmarks (granflow bench --help).
+granflow study run FILE --out DIR [--workers K | --scheduler ADDRESS]: run a study (a
+    grid of scenes x seeds, granflow.study) on a local pool or a dask cluster, or what
+    is missing of it; granflow study status DIR: its runs done, incomplete, failed;
+    granflow study summary DIR [--csv PATH] [--json]: its table. These exit with 1 if
+    a run of the study failed (listed on stderr).
 --plugin MODULE (any command, repeatable) imports a plugin module first.
 
 Keys and defaults of run: granflow.config. Every failure caused by the input (flags,
@@ -42,9 +47,11 @@ from .rules import NormalRestitution
 from .run import CHECKPOINT_EVERY, RunSettings, check_new_file
 from .scene import Scene
 from .simulation import Simulation
+from .study import Study, connect, load_study, study_status
 from .testing import find_overlaps
 
 DEFAULT_SCENE = dict(config.DEFAULTS)   # the built-in scene
+EXIT_FAILED_RUNS = 1             # a study with failed runs
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141           # 128 + SIGPIPE, as a shell reports a tool stopped by it
@@ -343,8 +350,84 @@ def _bench(args):
     return bench_main(args)
 
 
+def _failures(failed):
+    """Exit code of a study command: list the failed runs on stderr, 1 if any."""
+    for f in failed:
+        print(f"granflow: failed run {f['file']}: {f['error']}", file=sys.stderr)
+    if failed:
+        print(f"granflow: {len(failed)} run(s) of the study failed (run the same "
+              "command again to retry them)", file=sys.stderr)
+    return EXIT_FAILED_RUNS if failed else 0
+
+
+def _study_run(args):
+    study = Study.from_toml(args.file)
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    client = connect(args.scheduler) if args.scheduler else None
+    try:
+        results = study.run(args.out, workers=args.workers, client=client,
+                            progress=not args.no_progress)
+    finally:
+        if client is not None:
+            client.close()
+    runs = sum(len(r) for r in results.runs.values())
+    print(f"{runs} runs of {len(results.rows)} scenes finished in {args.out} "
+          f"(granflow study summary {args.out})")
+    return _failures(results.failed)
+
+
+def _study_status(args):
+    groups, errors = study_status(args.dir)
+    total = sum(len(v) for v in groups.values())
+    print(f"study {args.dir}: {total} runs")
+    for status, what in (("done", "done"), ("incomplete", "running or incomplete"),
+                         ("missing", "not started"), ("unreadable", "unreadable (moved "
+                                                      "aside and rerun by study run)"),
+                         ("failed", "failed")):
+        names = groups.get(status, [])
+        print(f"{what}: {len(names)}")
+        if status != "done":
+            for name in names:
+                print(f"  {name}" + (f": {errors[name]}" if name in errors else ""))
+    failed = [{"file": n, "error": errors.get(n)} for n in groups.get("failed", [])]
+    return _failures(failed)
+
+
+def _study_summary(args):
+    results = load_study(args.dir)
+    if args.csv:
+        folder = os.path.dirname(os.path.abspath(args.csv))
+        if not os.path.isdir(folder):
+            raise ParameterError(f"cannot write {args.csv}: the folder {folder} does not "
+                                 "exist")
+        results.to_csv(args.csv)
+    if args.json:
+        print(json.dumps([_json_safe(row) for row in results.rows]))
+    else:
+        _study_table(results)
+    if args.csv:
+        print(f"wrote {args.csv}", file=sys.stderr if args.json else sys.stdout)
+    return _failures(results.failed)
+
+
+def _study_table(results):
+    """Each scene: its name, seeds and where the errors come from, then every result
+    with its error."""
+    if not results.rows:
+        print("no finished runs yet")
+    for row in results.rows:
+        print(f"scene {row['scene']}: {row['seeds']} seed(s), errors from "
+              f"{row['err_from']}, {row['collisions']} collisions, cpu {row['cpu_s']:.1f} s")
+        for key, value in row.items():
+            if f"{key}_err" in row:
+                print(f"  {key:<24} {value:>13.6g} {row[key + '_err']:>11.3g}")
+        print()
+
+
 COMMANDS = {"run": _run, "summary": _summary, "snapshot": _plot, "profiles": _plot,
-            "bench": _bench}
+            "bench": _bench, "study": None}
+STUDY_COMMANDS = {"run": _study_run, "status": _study_status, "summary": _study_summary}
 
 
 def _plugin_argument(parser, dest):
@@ -391,9 +474,50 @@ def _parser():
                        description="Speed and accuracy benchmarks of the engine.")
     add_bench_arguments(b)
     subs.append(b)
+    subs += _study_parsers(sub)
     for p in subs:
         _plugin_argument(p, "plugin_after")
     return parser
+
+
+def _study_parsers(sub):
+    """The ``granflow study`` command group; returns its subcommands' parsers."""
+    g = sub.add_parser("study", help="a grid of scenes x seeds: run, status, summary",
+                       description="Studies: a grid of scenes times seeds, one run file "
+                                   "per run (docs/studies.md). Exit code 1 if a run of "
+                                   "the study failed.")
+    gsub = g.add_subparsers(dest="study_command", required=True, metavar="COMMAND")
+    r = gsub.add_parser("run", help="run a study file, or what is missing of it",
+                        description="Run the study of a TOML file ([grid] or [[scene]] "
+                                    "tables and [run]) into a folder: only what is "
+                                    "missing (finished runs are kept, interrupted ones "
+                                    "continued, failed ones retried).")
+    r.add_argument("file", help="study TOML file (examples/paper/quick.toml)")
+    r.add_argument("--out", required=True, metavar="DIR",
+                   help="folder of the run files and study.json (made if missing)")
+    where = r.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="K",
+                       help="processes of the local pool (default: one per core)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on the dask.distributed cluster of this scheduler "
+                            "(tcp://host:8786; needs granflow[cluster]); its workers "
+                            "must see DIR at the same path")
+    r.add_argument("--no-progress", action="store_true",
+                   help="no lines on stderr for finished runs")
+    st = gsub.add_parser("status", help="runs done, incomplete, failed",
+                         description="How many runs of the study in DIR are done, "
+                                     "running or incomplete, not started and failed, "
+                                     "with the names of those not done.")
+    st.add_argument("dir", help="the study's folder (study run --out)")
+    sm = gsub.add_parser("summary", help="the study's table: one row per scene",
+                         description="Every result of the finished runs, combined over "
+                                     "seeds: mean and standard error (from the seeds' "
+                                     "spread with 2 or more seeds, else the run's own).")
+    sm.add_argument("dir", help="the study's folder (study run --out)")
+    sm.add_argument("--csv", metavar="PATH", help="also write the table as CSV")
+    sm.add_argument("--json", action="store_true",
+                    help="one JSON list of rows instead of text")
+    return [r, st, sm]
 
 
 def _import_plugins(modules):
@@ -444,7 +568,8 @@ def main(argv=None):
             except SystemExit as exc:       # --help
                 return int(exc.code or 0)
             _import_plugins((args.plugin or []) + (args.plugin_after or []))
-            status = COMMANDS[args.command](args)
+            command = COMMANDS[args.command] or STUDY_COMMANDS[args.study_command]
+            status = command(args)
             sys.stdout.flush()
             return status
         except (_Usage, GranflowError) as exc:

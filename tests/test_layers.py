@@ -30,6 +30,7 @@ LAYERS = [
     ("files", ["granflow.io"]),
     ("simulation", ["granflow.simulation", "granflow.initial", "granflow.resume"]),
     ("tools", ["granflow.testing", "granflow.config", "granflow.plots"]),
+    ("studies", ["granflow.study"]),      # runs of Simulation, scenes of config
     ("public API", ["granflow"]),         # granflow/__init__.py
     ("benchmarks", ["granflow.bench"]),   # users of the public API
     ("command line", ["granflow.cli"]),
