@@ -8,6 +8,7 @@ nav:
   - Home: index.md
   - User guide:
       - Running and measuring: running.md
+      - Studies over a grid: studies.md
       - Conventions: conventions.md
       - Writing an observable: observables.md
       - Writing a component: kernels.md

@@ -496,28 +496,30 @@ def new_run(cfg, path, observables=None, checkpoint_every=None):
 
     Returns
     -------
-    Results
+    Simulation
+        Its ``results`` are the run's ``Results``.
     """
     scene = config.build_scene(cfg)
     state = initial_state(scene, cfg["n"], cfg["area_fraction"], seed=cfg["seed"])
     obs = None if observables is None else list(observables(scene))
     sim = Simulation(scene, state, observables=obs)
-    return sim.run(strain=cfg["strain"], equilibrate=cfg["equilibrate"],
-                   sample_every=cfg["sample_every"], out=path,
-                   target_error=cfg["target_error"], progress=False, seed=cfg["seed"],
-                   checkpoint_every=checkpoint_every)
+    sim.run(strain=cfg["strain"], equilibrate=cfg["equilibrate"],
+            sample_every=cfg["sample_every"], out=path, target_error=cfg["target_error"],
+            progress=False, seed=cfg["seed"], checkpoint_every=checkpoint_every)
+    return sim
 
 
 def run_task(task):
     """Do one run of a study on a worker (a local process or a dask worker): continue
-    its run file (``task["mode"]`` "resume") or start it ("new"). Returns a plain dict:
-    ``file``, ``status`` ("done" or "failed"), ``error`` (the message, or None),
-    ``cpu_s`` (CPU seconds of this process for the run), ``notes`` (lines to show)."""
+    its run file if there is one (a run interrupted, or a task retried after its worker
+    died), else start it. Returns a plain dict: ``file``, ``status`` ("done" or
+    "failed"), ``error`` (the message, or None), ``cpu_s`` (CPU seconds of this process
+    for the run), ``notes`` (lines to show)."""
     cpu0 = time.process_time()
     path, notes = task["path"], []
     try:
         sim = None
-        if task["mode"] == "resume":
+        if os.path.exists(path):
             try:
                 sim = resume(path)
             except RunFileError as exc:
@@ -527,12 +529,13 @@ def run_task(task):
         if sim is not None:
             sim.run(progress=False)
         else:
-            new_run(task["cfg"], path, task["observables"])
+            sim = new_run(task["cfg"], path, task["observables"])
         status, error = "done", None
     except Exception as exc:  # recorded in the index; the other runs go on
         status, error = "failed", f"{type(exc).__name__}: {' '.join(str(exc).split())}"
     return {"file": task["file"], "status": status, "error": error,
-            "cpu_s": time.process_time() - cpu0, "notes": notes}
+            "cpu_s": time.process_time() - cpu0, "notes": notes,
+            "collisions": int(sim.counters["collisions"]) if status == "done" else 0}
 
 
 def _clock(seconds):
@@ -547,13 +550,12 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
     start = time.monotonic()
     cost_left = sum(t["cost"] for t in todo)
     cost_done = 0.0
-    finished, failed = done_before, 0
+    finished, failed, collisions = done_before, 0, 0
     by_file = {t["file"]: t for t in todo}
-    tasks = [{k: t[k] for k in ("file", "path", "mode", "cfg", "observables")}
-             for t in todo]
+    tasks = [{k: t[k] for k in ("file", "path", "cfg", "observables")} for t in todo]
 
     def finished_one(result):
-        nonlocal cost_done, finished, failed
+        nonlocal cost_done, finished, failed, collisions
         e = entries[result["file"]]
         e["status"], e["error"] = result["status"], result["error"]
         e["cpu_s"] = float(e.get("cpu_s") or 0.0) + result["cpu_s"]
@@ -562,6 +564,7 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
             say(note, force=True)
         cost_done += by_file[result["file"]]["cost"]
         finished += 1
+        collisions += result.get("collisions", 0)
         elapsed = time.monotonic() - start
         eta = elapsed * (cost_left - cost_done) / cost_done if cost_done else math.nan
         if result["status"] == "failed":
@@ -569,7 +572,8 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
             say(f"FAILED {result['file']}: {result['error']}", force=True)
         else:
             say(f"done {result['file']} (cpu {result['cpu_s']:.1f} s)")
-        say(f"{finished} of {total} runs finished, {failed} failed, elapsed "
+        say(f"{finished} of {total} runs finished, {failed} failed, "
+            f"{collisions / max(elapsed, 1e-9):.3g} collisions/s of all workers, elapsed "
             f"{_clock(elapsed)}, ETA {_clock(eta) if math.isfinite(eta) else '?'}")
 
     for t in tasks:
@@ -581,6 +585,16 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
         _on_pool(workers, tasks, finished_one)
 
 
+def _result(future, task, lost):
+    """``run_task``'s dict from a finished future, or a failure saying ``lost`` if the
+    future raised (``run_task`` itself never raises an Exception)."""
+    try:
+        return future.result()
+    except Exception as exc:
+        return {"file": task["file"], "status": "failed", "cpu_s": 0.0, "notes": [],
+                "error": f"{lost} ({type(exc).__name__}: {exc})", "collisions": 0}
+
+
 def _on_pool(workers, tasks, finished_one):
     workers = min(workers or os.cpu_count() or 1, len(tasks))
     # spawn: fresh interpreters (no fork of a process with threads, e.g. a dask client)
@@ -589,13 +603,8 @@ def _on_pool(workers, tasks, finished_one):
     try:
         futures = {pool.submit(run_task, t): t for t in tasks}   # FIFO: longest first
         for future in concurrent.futures.as_completed(futures):
-            try:
-                result = future.result()
-            except Exception as exc:   # the worker process died (killed, out of memory)
-                result = {"file": futures[future]["file"], "status": "failed",
-                          "error": f"worker process lost ({type(exc).__name__}: {exc})",
-                          "cpu_s": 0.0, "notes": []}
-            finished_one(result)
+            # an exception: the worker process died (killed, out of memory)
+            finished_one(_result(future, futures[future], "worker process lost"))
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
@@ -610,13 +619,8 @@ def _on_dask(client, tasks, finished_one):
         futures[f] = t
     try:
         for future in as_completed(list(futures)):
-            try:
-                result = future.result()
-            except Exception as exc:   # a lost worker, beyond the scheduler's retries
-                result = {"file": futures[future]["file"], "status": "failed",
-                          "error": f"dask task lost ({type(exc).__name__}: {exc})",
-                          "cpu_s": 0.0, "notes": []}
-            finished_one(result)
+            # an exception: workers lost beyond the scheduler's retries
+            finished_one(_result(future, futures[future], "dask task lost"))
     finally:
         client.cancel(list(futures))
 

@@ -10,10 +10,13 @@ worker processes (spawned), which load the cached loops once each.
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
+import textwrap
 import time
+import tomllib
 
 import numpy as np
 import pytest
@@ -79,7 +82,7 @@ def test_a_grid_is_the_product_of_its_lists_times_the_seeds():
     assert len(files) == 8
     assert "phi0.3-ld1-e0.9-n40-seed2.h5" in files
     assert {r["seed"] for r in s.runs()} == {1, 2}
-    # longest first: the dense, more inelastic scenes cost more
+    # longest first: the denser scenes (and those nearer elastic) cost more
     costs = [r["cost"] for r in s.runs()]
     assert costs == sorted(costs, reverse=True)
     assert s.runs()[0]["keys"]["area_fraction"] == 0.5
@@ -376,3 +379,17 @@ def test_the_command_line(done, tmp_path, capsys):
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and err.startswith("granflow: error:") and words in err
     assert not (tmp_path / "x").exists()
+
+
+def test_the_study_files_of_the_docs(tmp_path):
+    root = os.path.join(os.path.dirname(__file__), "..")
+    text = open(os.path.join(root, "docs", "studies.md")).read()
+    blocks = [textwrap.dedent(b) for b in re.findall(r"```toml\n(.*?)```", text, re.S)]
+    assert len(blocks) == 2
+    with open(os.path.join(root, "examples", "paper", "quick.toml"), "rb") as f:
+        assert tomllib.loads(blocks[0]) == tomllib.load(f)   # the docs show quick.toml
+    for k, block in enumerate(blocks):
+        path = tmp_path / f"{k}.toml"
+        path.write_text(block)
+        assert gf.Study.from_toml(path).runs()
+
