@@ -3,9 +3,10 @@
 
 ``gf.FusedDisks(offsets, diameters)`` takes the disk centres in the body frame,
 measured from the body's centre of mass, which must be the centroid of the union of
-the disks (for a body of uniform density; give ``moment_of_inertia`` for any other).
-Here the disks only touch, so the union's area is the sum of the disks' and its
-centroid is their area-weighted mean. ``granflow.testing`` then checks the shape's
+the disks (for a body of uniform density; give ``moment_of_inertia`` for any other);
+``gf.FusedDisks.centred(offsets, diameters)`` takes them from any point and shifts
+them so (the centroid of overlapping disks is computed exactly, from the union's
+boundary). ``granflow.testing`` then checks the shape's
 contact kernels and a collision rule on it (docs/kernels.md) before it is run.
 
     python examples/new_shape.py            # 216 snowmen, strain <= 100
@@ -27,9 +28,8 @@ args = parser.parse_args()
 # -- the shape ----------------------------------------------------------------------
 big, small = 1.0, 0.6
 distance = 0.5 * (big + small)                  # centre to centre: the disks touch
-x_c = small ** 2 * distance / (big ** 2 + small ** 2)   # centroid, from the big centre
-snowman = gf.FusedDisks(offsets=[[-x_c, 0.0], [distance - x_c, 0.0]],
-                        diameters=[big, small])
+snowman = gf.FusedDisks.centred(offsets=[[0.0, 0.0], [distance, 0.0]],
+                                diameters=[big, small])
 print(f"snowman: area {snowman.area:.4f} D^2, moment of inertia "
       f"{snowman.moment_of_inertia:.4f} m D^2, bounding radius "
       f"{snowman.bounding_radius:.4f} D")

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import granflow as gf
+from granflow.shapes.disk_union import union_moments
 
 
 @pytest.mark.parametrize("make, words", [
@@ -111,3 +112,14 @@ def test_three_disks_in_a_row_collapse_raises(e, mid):
             print("RAISED", ex.particles)
     """)
     assert "RAISED" in out and "NOT RAISED" not in out, out
+
+
+def test_centred_puts_the_unions_centroid_at_the_reference_point():
+    offsets, diameters = [[0.0, 0.0], [0.5, 0.2], [0.1, 0.7]], [1.0, 0.8, 0.5]
+    shape = gf.FusedDisks.centred(offsets, diameters)
+    area, xc, yc, _ = union_moments(shape.offsets, 0.5 * shape.diameters)
+    assert abs(xc) < 1e-12 and abs(yc) < 1e-12
+    assert area == pytest.approx(shape.area, rel=1e-12)
+    # the same disks, rigidly shifted: only the offsets move
+    np.testing.assert_allclose(shape.offsets[1] - shape.offsets[0], [0.5, 0.2], atol=1e-15)
+

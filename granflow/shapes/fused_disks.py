@@ -472,13 +472,39 @@ class FusedDisks(Shape):
             if math.hypot(xc, yc) > 1e-9 * scale:
                 raise ParameterError(
                     f"the union of these disks has its centroid at ({xc:.6g}, {yc:.6g}), "
-                    "not at the reference point (0, 0): shift the offsets by minus the "
-                    "centroid, or give moment_of_inertia explicitly for a body whose "
-                    "centre of mass is not the lamina's centroid")
+                    "not at the reference point (0, 0): build it with "
+                    "FusedDisks.centred(offsets, diameters), which shifts the offsets by "
+                    "minus the centroid, or give moment_of_inertia explicitly for a body "
+                    "whose centre of mass is not the lamina's centroid")
             inertia = self.mass * jj / area
         else:
             inertia = positive("moment_of_inertia", self.moment_of_inertia)
         object.__setattr__(self, "moment_of_inertia", float(inertia))
+
+    @classmethod
+    def centred(cls, offsets, diameters=1.0, mass=1.0):
+        """The union of disks at ``offsets`` (any reference point) shifted so that its
+        centroid is the body's reference point: a uniform lamina's centre of mass.
+
+        Parameters
+        ----------
+        offsets : array_like, shape (k, 2)
+            Disk centres in any body frame (D).
+        diameters : float or array_like, shape (k,)
+            One diameter or one per disk (D). Default 1.
+        mass : float
+            Mass of the body (m). Default 1.
+
+        Returns
+        -------
+        FusedDisks
+            With offsets minus the union's centroid (exact, by Green's theorem on the
+            boundary arcs) and the lamina's moment of inertia.
+        """
+        arr = _as_offsets(offsets)
+        d = np.broadcast_to(np.asarray(diameters, dtype=float), (len(arr),))
+        _, xc, yc, _ = union_moments(arr, 0.5 * d)
+        return cls(offsets=arr - [xc, yc], diameters=diameters, mass=mass)
 
     @classmethod
     def dumbbell(cls, aspect, diameter=1.0, mass=1.0):
