@@ -1,8 +1,9 @@
 """Build, cache and load compiled modules specialised to a scene's component types.
 
 numba's ``cache=True`` cannot cache closures, so the factory works on source text: it
-takes a template module (the event loop, ``integrators/event_loop.py``, or the pair
-functions, ``shapes/pair_functions.py``), replaces its SPECIALISATION block with
+takes a template module (the loops, ``integrators/event_loop.py`` and
+``integrators/retrospective_loop.py``, or the pair functions,
+``shapes/pair_functions.py``), replaces its SPECIALISATION block with
 imports of the scene's kernels (``from <module> import <kernel> as shape_gap`` ...) and
 compile-time flags (SHEARED, ROTATING, DISSIPATIVE, RECORD), and writes the result to
 ``$GRANFLOW_CACHE_DIR`` (default ``$XDG_CACHE_HOME/granflow`` or ``~/.cache/granflow``)

@@ -286,8 +286,9 @@ def test_large_systems_keep_event_records_across_checkpoints():
     sim.advance(0.5)
     again = gf.Simulation.from_checkpoint(scene, sim.checkpoint())
     for engine in (sim.engine, again.engine):
-        assert np.may_share_memory(engine.ev_t, engine.burst)  # one block of memory
-        assert np.may_share_memory(engine.cnt, engine.pos)
+        # one block of memory
+        assert np.may_share_memory(engine.calendar.pair_time, engine.bodies.streak)
+        assert np.may_share_memory(engine.bodies.collisions, engine.bodies.pos)
     first, second = sim.advance(0.1), again.advance(0.1)
     assert len(first) > PREFETCH_MIN_BODIES / 10
     np.testing.assert_array_equal(first.time, second.time)
@@ -319,7 +320,8 @@ def test_cells_hold_a_near_close_packed_crystal():
                      np.zeros(len(pos)), box)
     scene = _scene(gf.Disk())
     sim = gf.Simulation(scene, state)
-    counts = np.bincount(sim.engine.cell, minlength=len(sim.engine.ccnt))
+    cells = sim.engine.cells
+    counts = np.bincount(cells.of_body, minlength=len(cells.occupancy))
     assert counts.max() <= cell_capacity(scene.shape, sim.engine.geo)
     e0 = _energy(scene, sim.state)
     sim.advance(2.0, record=False)
@@ -367,7 +369,8 @@ def test_prefetching_changes_no_trajectory():
         plain, hinted = gf.Simulation(scene, state), gf.Simulation(scene, state)
         hinted.engine.loops[True] = loop_for(scene, True, prefetch=True)
         hinted.engine._lay_out_events(True)
-        assert hinted.engine.ev_t.strides != plain.engine.ev_t.strides
+        assert (hinted.engine.calendar.pair_time.strides
+                != plain.engine.calendar.pair_time.strides)
         first, second = plain.advance(3.0), hinted.advance(3.0)
         assert hinted.engine.loops[True].PREFETCH and not plain.engine.loops[True].PREFETCH
         assert len(first) > 100 * n / 40

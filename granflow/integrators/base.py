@@ -14,11 +14,15 @@ into a compiled loop. ``integrator.bind(scene, state)`` returns an engine with
 """
 
 import abc
+import math
 
 import numpy as np
 
+from ..collision_log import CollisionLog
 from ..errors import OverlapError, ParameterError
 from ..state import State
+from .box import cell_geometry
+from .loop_state import Components, log_arrays, record_view
 
 
 class Integrator(abc.ABC):
@@ -37,26 +41,58 @@ class Integrator(abc.ABC):
         """A JSON-able description of the integrator's settings."""
 
 
-class CheckpointArrays:
-    """Engines whose whole state is numpy arrays plus ``time`` and ``energy_lost``: the
-    class attribute ``CHECKPOINT_ARRAYS`` names the arrays. Bodies live in ``pos``,
-    ``vel``, ``ang``, ``angv``, the box in ``geo[:2]``, the shear offset in ``fs[1]``
-    (both loops keep it there); subclasses provide ``overlapping_pairs()``."""
+# how a call of a compiled loop's ``run`` ended (1: its collision log is full)
+REACHED_T_STOP = 0
+COLLAPSED = 2
 
-    CHECKPOINT_ARRAYS = ()
-    F_OFFSET = 1  # index of the shear offset in ``fs``
+
+class LoopEngine:
+    """What both engines share: their state is the compiled loop's named groups
+    (``loop_state.py``), a ``Geometry``, the ``clock`` and ``counts`` records, plus
+    ``time`` and ``energy_lost``; ``advance`` calls the loop's ``run`` until the
+    duration is reached, collecting the collision log a piece per call.
+
+    Subclasses set ``GROUPS`` (the attribute names of the checkpointed groups),
+    ``REBUILT`` (their fields that a restore rebuilds), ``CLOCK`` and ``COUNTS`` (the
+    field names of the records) and provide ``_loop_module(record)``, ``_run(loop,
+    remaining, log)`` (one call of the loop's ``run``: its status),
+    ``_log_capacity()``, ``_log_offset(done)`` (the time of the log's zero after
+    ``done`` of the duration), ``_done(done)`` (how much of the duration is done after
+    a call that stopped with the log full) and ``overlapping_pairs()``.
+    """
+
+    GROUPS = ()
+    REBUILT = ()  # fields of the groups that restoring rebuilds (not checkpointed)
+    CLOCK = ()
+    COUNTS = ()
 
     def _take_bodies(self, integrator, scene, state):
-        """Keep the integrator, the scene and the bodies of a prepared ``state``
-        (``prepared_state``): its time and contiguous copies the loop works on."""
+        """Keep the integrator, the scene, its components' parameters and its geometry
+        for a prepared ``state`` (``prepared_state``); returns contiguous copies of the
+        bodies' (pos, vel, ang, angv) for the subclass to lay out."""
         self.scene = scene
         self.integrator = integrator
         self.time = state.time
         self.energy_lost = 0.0
-        self.pos = np.ascontiguousarray(state.positions)
-        self.vel = np.ascontiguousarray(state.velocities)
-        self.ang = np.ascontiguousarray(state.angles)
-        self.angv = np.ascontiguousarray(state.angular_velocities)
+        self.components = components_of(scene)
+        self.geo = cell_geometry(scene.shape, scene.boundary, state.box)
+        self.loops = {}
+        self.clock = record_view(np.zeros(len(self.CLOCK)), self.CLOCK)
+        self.counts = record_view(np.zeros(len(self.COUNTS), np.int64), self.COUNTS)
+        self.clock[0]["shear_offset"] = state.shear_offset
+        return (np.ascontiguousarray(state.positions),
+                np.ascontiguousarray(state.velocities),
+                np.ascontiguousarray(state.angles),
+                np.ascontiguousarray(state.angular_velocities))
+
+    def _loop(self, record):
+        """The compiled loop module (with or without a collision log), made once."""
+        if record not in self.loops:
+            self.loops[record] = self._loop_module(record)
+        return self.loops[record]
+
+    def _start_advance(self):
+        """What the loop needs set before the first call of an ``advance``."""
 
     def _refuse_overlaps(self):
         """Raise OverlapError naming the pairs if the bodies overlap now."""
@@ -71,31 +107,106 @@ class CheckpointArrays:
 
     def state(self):
         """A State copy at the current time (every body synchronised)."""
-        return State(self.pos.copy(), self.vel.copy(), self.ang.copy(), self.angv.copy(),
-                     self.geo[:2].copy(), self.time,
-                     float(self.fs[self.F_OFFSET]) % self.geo[0])
+        b = self.bodies
+        return State(b.pos.copy(), b.vel.copy(), b.ang.copy(), b.angv.copy(),
+                     np.array([self.geo.lx, self.geo.ly]), self.time,
+                     float(self.clock[0]["shear_offset"]) % self.geo.lx)
+
+    def advance(self, duration, record=True):
+        """Advance by ``duration`` exactly; returns a CollisionLog (None if not record)."""
+        duration = float(duration)
+        if not math.isfinite(duration) or duration < 0.0:
+            raise ParameterError(f"duration must be finite and >= 0, got {duration!r}")
+        loop = self._loop(record)
+        log = log_arrays(self._log_capacity() if record else 0)
+        pieces = []
+        e0 = self.clock[0]["energy_lost"]
+        start = self.time
+        done = 0.0
+        self._start_advance()
+        while True:
+            self.counts[0]["logged"] = 0
+            status = self._run(loop, duration - done, log)
+            if record:
+                k = int(self.counts[0]["logged"])
+                piece = CollisionLog(*(a[:k].copy() for a in log))
+                piece.time += start + self._log_offset(done)
+                pieces.append(piece)
+            if status == REACHED_T_STOP:
+                break
+            if status == COLLAPSED:
+                self._raise_collapse(start, e0, CollisionLog.concatenate(pieces)
+                                     if record else None)
+            done = self._done(done)
+        self.time = start + duration
+        self.energy_lost += self.clock[0]["energy_lost"] - e0
+        return CollisionLog.concatenate(pieces) if record else None
 
     def checkpoint(self):
-        """Everything the engine needs to continue exactly: dict name -> numpy array."""
-        data = {name: getattr(self, name).copy() for name in self.CHECKPOINT_ARRAYS}
+        """Everything the engine needs to continue exactly: dict name -> numpy array
+        (the groups' fields under their own names, except those ``REBUILT`` on
+        restore; ``geometry``; the clock and counters as ``loop_clock``,
+        ``loop_counts``)."""
+        data = {field: value.copy() for group in self.GROUPS
+                for field, value in getattr(self, group)._asdict().items()
+                if field not in self.REBUILT}
+        data["geometry"] = np.array(self.geo, dtype=float)
+        data["loop_clock"] = self.clock.view(np.float64).copy()
+        data["loop_counts"] = self.counts.view(np.int64).copy()
         data["time"] = np.array(self.time)
         data["energy_lost"] = np.array(self.energy_lost)
         return data
 
     @classmethod
-    def _from_arrays(cls, integrator, scene, checkpoint):
-        """A bare engine holding the checkpoint's arrays (the subclass checks the scene
-        and sets the rest)."""
-        missing = [k for k in cls.CHECKPOINT_ARRAYS + ("time", "energy_lost")
-                   if k not in checkpoint]
+    def _from_arrays(cls, integrator, scene, checkpoint, group_types):
+        """A bare engine holding the checkpoint's arrays, its groups of the types
+        ``group_types`` (dict name -> namedtuple class; fields ``REBUILT`` are None,
+        for the subclass to rebuild), with the scene's components; ParameterError if
+        the checkpoint lacks an array or its geometry is not this scene's."""
+        wanted = [field for kind in group_types.values() for field in kind._fields
+                  if field not in cls.REBUILT]
+        missing = [k for k in wanted + ["geometry", "loop_clock", "loop_counts", "time",
+                                        "energy_lost"] if k not in checkpoint]
         if missing:
             raise ParameterError(f"checkpoint lacks {missing}: it is corrupt, from "
                                  "another integrator or another version of granflow")
         engine = cls.__new__(cls)
         engine.scene = scene
         engine.integrator = integrator
-        for name in cls.CHECKPOINT_ARRAYS:
-            setattr(engine, name, np.array(checkpoint[name]))
+        engine.components = components_of(scene)
+        stored = np.asarray(checkpoint["geometry"])
+        engine.geo = cell_geometry(scene.shape, scene.boundary, stored[:2])
+        if not np.array_equal(stored, np.array(engine.geo, dtype=float)):
+            raise ParameterError("the checkpoint was written for another scene (its "
+                                 "geometry does not match this scene's shape, shear "
+                                 "rate and box)")
+        for group, kind in group_types.items():
+            setattr(engine, group, kind(*(None if field in cls.REBUILT
+                                          else np.array(checkpoint[field])
+                                          for field in kind._fields)))
+        engine.clock = record_view(np.array(checkpoint["loop_clock"], np.float64),
+                                   cls.CLOCK)
+        engine.counts = record_view(np.array(checkpoint["loop_counts"], np.int64),
+                                    cls.COUNTS)
         engine.time = float(checkpoint["time"])
         engine.energy_lost = float(checkpoint["energy_lost"])
+        engine.loops = {}
         return engine
+
+
+def component_kernels(scene, record):
+    """The kernels (alias in the loop templates -> njit function) and compile-time
+    flags both loops are specialised with (``codegen.specialised``)."""
+    shape, rule, boundary = scene.shape, scene.rule, scene.boundary
+    sk, rk, bk = shape.kernels(), rule.kernels(), boundary.kernels()
+    kernels = {"shape_time_to_contact": sk.time_to_contact, "shape_contact": sk.contact,
+               "shape_gap": sk.gap, "rule_impulse": rk.impulse,
+               "boundary_image": bk.image}
+    flags = {"SHEARED": boundary.sheared, "ROTATING": type(shape).rotating,
+             "DISSIPATIVE": rule.dissipative, "RECORD": bool(record)}
+    return kernels, flags
+
+
+def components_of(scene):
+    """The parameter arrays of the scene's shape, rule and boundary."""
+    return Components(scene.shape.params(), scene.rule.params(), scene.boundary.params())

@@ -67,16 +67,17 @@ def execute_collision(shape_contact, rule_impulse, rotating, dissipative, sp, rp
 
 
 @nb.njit(inline="always")
-def log_collision(k, t, i, j, px, py, rx, ry, cax, cay, elost, log_t, log_i, log_j,
-                  log_p, log_r, log_c, log_e):
-    """Write entry k of the collision log (fields as in ``CollisionLog``)."""
-    log_t[k] = t
-    log_i[k] = i
-    log_j[k] = j
-    log_p[k, 0] = px
-    log_p[k, 1] = py
-    log_r[k, 0] = rx
-    log_r[k, 1] = ry
-    log_c[k, 0] = cax
-    log_c[k, 1] = cay
-    log_e[k] = elost
+def log_collision(log, k, t, i, j, hit, rx, ry):
+    """Write entry k of the collision log arrays ``log`` (``loop_state.LogArrays``,
+    fields as in ``CollisionLog``): time t, bodies i and j, the impulse and contact arm
+    of the outcome ``hit`` and the separation (rx, ry)."""
+    log.time[k] = t
+    log.i[k] = i
+    log.j[k] = j
+    log.impulse[k, 0] = hit.px
+    log.impulse[k, 1] = hit.py
+    log.separation[k, 0] = rx
+    log.separation[k, 1] = ry
+    log.contact[k, 0] = hit.cax
+    log.contact[k, 1] = hit.cay
+    log.energy_lost[k] = hit.energy_lost

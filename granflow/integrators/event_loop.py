@@ -3,38 +3,46 @@
 This file is a template. ``granflow.codegen`` replaces the block between
 the ``SPECIALISATION`` markers with imports of one scene's kernels and its compile-time
 flags, writes the result to the kernel cache and imports it, so numba inlines the
-kernels and removes the branches a scene does not need (DESIGN section 3). Left as it
-is, the block below makes this file the disk / periodic / elastic / logging variant.
+kernels and removes the branches a scene does not need (docs/architecture.md). Left as
+it is, the block below makes this file the disk / periodic / elastic / logging variant.
 
-Algorithm (DESIGN section 4; times are relative to the start of the current call and
+The loop's state comes in named groups (``loop_state.py``: ``components``, ``bodies``,
+``cells``, ``calendar``, ``geo``, the ``clock`` and ``counts`` records, ``scratch``,
+``log``); collisions are executed by ``collision.execute_collision``, which the
+retrospective loop shares.
+
+Algorithm (docs/engine.md; times are relative to the start of the current call and
 re-based, so they stay small):
 
-* Free flight, lazy updates: body i moved at its own clock ``tloc[i]``; its position at
-  t is pos + vel (t - tloc).
+* Free flight, lazy updates: body i moved at its own clock ``bodies.clock[i]``; its
+  position at t is pos + vel (t - clock).
 * One event per body in a 4-ary tournament tree ``queue`` (``event_queue.py``) keyed
-  by min(ev_t, cr_t): ``ev_*`` is its best pair-collision candidate (time,
-  partner, partner's counter when predicted, image row ky of the partner), ``cr_*`` its
-  next cell crossing. A candidate whose partner's counter moved is stale: the body is
+  by min(pair_time, crossing_time): ``pair_time``, ``partner``, ``partner_collisions``,
+  ``partner_image`` are its best pair-collision candidate (time, partner, partner's
+  counter when predicted, image row ky of the partner), ``crossing_*`` its next cell
+  crossing. A candidate whose partner's counter moved is stale: the body is
   fully re-predicted. After a crossing in x only the newly reachable column is scanned
   and the old candidate kept (the body's own trajectory did not change).
-* Cells: ny horizontal bands of height h >= range, each cut into nx >= 3 cells of width
-  w >= range (range = largest centre distance at contact). A partner found in a scanned
-  cell is taken through that cell's image (not the minimum image, which can change
-  before either body crosses a cell in small boxes). Under Lees-Edwards every band
-  moves with the mean flow at its centre height, u_b = shear_rate ((b + 1/2) h - ly/2),
-  so cell crossings are driven by the peculiar velocity only. Adjacent bands slide by
-  shear_rate h per unit time; neighbour cells in the band above and below are taken for
-  the whole drift until the next re-base (period REBASE_DRIFT w / (shear_rate h), a
-  drift of half a cell), at which every body is re-predicted (without shear the period
-  is 100 ranges over the speed scale, and bodies are re-predicted there too). A cell's
-  members are one row of the table ``cmem`` (cells x capacity; ``ccnt`` members in
-  each, ``slot`` the column of a body): a scan reads consecutive indices instead of
-  chasing a linked list. The capacity is the number of bodies that fit in a cell
-  without overlap (``cell_capacity``), so a row never overflows.
+* Cells: ny horizontal bands of height h >= range, each cut into nx >= 3 cells of
+  width w >= range (range = largest centre distance at contact). A partner found in a
+  scanned cell is taken through that cell's image (not the minimum image, which can
+  change before either body crosses a cell in small boxes). Under Lees-Edwards every
+  band moves with the mean flow at its centre height, u_b = shear_rate ((b + 1/2) h -
+  ly/2), so cell crossings are driven by the peculiar velocity only. Adjacent bands
+  slide by shear_rate h per unit time; neighbour cells in the band above and below are
+  taken for the whole drift until the next re-base (period REBASE_DRIFT w / (shear_rate
+  h), a drift of half a cell), at which every body is re-predicted (without shear the
+  period is 100 ranges over the speed scale, and bodies are re-predicted there too). A
+  cell's members are one row of the table ``cells.members`` (cells x capacity;
+  ``cells.occupancy`` members in each, ``cells.slot`` the column of a body): a scan
+  reads consecutive indices instead of chasing a linked list. The capacity is the number
+  of bodies that fit in a cell without overlap (``cell_capacity``), so a row never
+  overflows.
 * Stable rule for rounding-level overlaps is in the shape kernels; a predicted contact
   that is found not approaching (g . n >= 0) exchanges no impulse.
 * Inelastic collapse: a body with more than ``collapse_count`` consecutive collisions
-  each less than ``collapse_dt`` after its previous one stops the loop (status 2).
+  each less than the clock's ``collapse_interval`` after its previous one stops the
+  loop (status 2).
 * Prefetching (PREFETCH, systems much larger than the cache, where the loop waits on
   chains of dependent loads): the body of the next event is probably the calendar's
   runner-up now. Its record, entries and calendar path are prefetched when an event
@@ -43,8 +51,9 @@ re-based, so they stay small):
   and the rows of its partner's cells, when it comes up, and the records of the
   partner's cell members once its own prediction is done. If its event is a crossing,
   the cells are those around the cell it enters. Only loads are hinted: trajectories
-  are bit for bit those without it (granflow/bench/engine/prefetch_cost.py). Such systems also keep
-  their event entries in one record per body (event_records.py).
+  are bit for bit those without it (``python -m granflow.bench.engine.prefetch_cost``).
+  Such systems also keep their event entries in one record per body
+  (event_records.py).
 
 Return status of ``run``: 0 reached t_stop, 1 collision log full, 2 collapse.
 """
@@ -79,9 +88,9 @@ PREFETCH = False
 
 # Every function of the loop is compiled without numba's reference counting: with it,
 # each call of a function that is not inlined increments and decrements the count of
-# every array argument atomically (predict_collisions takes about 20 arrays; without
-# it a collision of disks costs 1.08 instead of 1.48 us). The loop therefore allocates
-# nothing; its scratch arrays ``cand`` and ``work`` come from the engine.
+# every array argument atomically (the groups predict_collisions takes hold about 20
+# arrays; without it a collision of disks costs 1.08 instead of 1.48 us). The loop
+# therefore allocates nothing; its scratch arrays (``scratch``) come from the engine.
 jit = functools.partial(nb.njit, cache=True, _nrt=False)
 
 INF = math.inf
@@ -93,46 +102,25 @@ QUEUE_PREFETCH_LEVELS = 6  # calendar levels above the leaves prefetched (the re
 N_CAND = 64  # rows of the candidate buffer of predict_collisions (more are searched at once)
 CAND_COLS = 9
 
-# indices into the float scalars array ``fs``
-F_T = 0            # current time
-F_OFFSET = 1       # shear offset at t = 0 (not wrapped during a call)
-F_REBASE = 2       # next re-base time
-F_ELAPSED = 3      # time re-based away since the call started
-F_ELOST = 4        # energy lost in collisions during the call
-F_PERIOD = 5       # re-base period
-F_COLLAPSE_DT = 6  # collapse detection interval
-F_T_COLLAPSE = 7   # time at which collapse was detected (absolute in the call)
-# indices into the integer counters array ``ic``
-I_COLL = 0         # collisions with an impulse
-I_CROSS = 1        # cell crossings
-I_STALE = 2        # stale candidates re-predicted
-I_GRAZE = 3        # predicted contacts found not approaching (no impulse)
-I_LOG = 4          # entries in the collision log
-I_REBASE = 5       # re-bases
-I_COLLAPSE_N = 6   # collapse detection count threshold
-I_COLLAPSE_I = 7   # body that triggered the collapse
-I_COLLAPSE_J = 8   # its last partner
-I_EVENTS = 9       # events processed (all kinds)
-
-
 @jit(inline="always")
-def band_frame(geo, band_x0, b, t):
+def band_frame(geo, band_origin, b, t):
     """Lab-frame x of the left edge of cell 0 of band b at time t (not wrapped)."""
     if SHEARED:
-        return band_x0[b] + geo[6] * ((b + 0.5) * geo[5] - 0.5 * geo[1]) * t
+        return band_origin[b] + geo.shear_rate * (
+            (b + 0.5) * geo.cell_height - 0.5 * geo.ly) * t
     return 0.0
 
 
 @jit(inline="always")
-def band_shift(geo, band_x0, fs, b, bb, ky, t):
+def band_shift(geo, band_origin, clock, b, bb, ky, t):
     """Lab x of band b's frame minus that of image row ky of band bb, in cells, at t."""
-    offset = fs[F_OFFSET] + geo[6] * geo[1] * t
-    return (band_frame(geo, band_x0, b, t) - band_frame(geo, band_x0, bb, t)
-            - ky * offset) / geo[4]
+    offset = clock[0].shear_offset + geo.shear_rate * geo.ly * t
+    return (band_frame(geo, band_origin, b, t) - band_frame(geo, band_origin, bb, t)
+            - ky * offset) / geo.cell_width
 
 
 @jit
-def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
+def sliding_cells(geo, band_origin, clock, a, b, bb, ky, t, t_end):
     """First and last cell (unwrapped indices) of band bb, image row ky, that can come
     within reach of cell a of band b at some time in [t, t_end].
 
@@ -141,8 +129,8 @@ def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
     are evaluated directly (not one from the other) so every scan in a period sees the
     same end value, and widened by CELL_MARGIN against rounding at integer F.
     """
-    f0 = band_shift(geo, band_x0, fs, b, bb, ky, t)
-    f1 = band_shift(geo, band_x0, fs, b, bb, ky, t_end)
+    f0 = band_shift(geo, band_origin, clock, b, bb, ky, t)
+    f1 = band_shift(geo, band_origin, clock, b, bb, ky, t_end)
     fmin = f0 if f0 < f1 else f1
     fmax = f1 if f0 < f1 else f0
     return (int(math.floor(a - 2 + fmin - CELL_MARGIN)) + 1,
@@ -150,21 +138,24 @@ def sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, t_end):
 
 
 @jit(inline="always")
-def stencil_columns(geo, band_x0, fs, a, b, bb, ky, db, t):
+def stencil_columns(geo, band_origin, clock, a, b, bb, ky, db, t):
     """First and last cell (unwrapped) of band bb (db = -1, 0, 1 bands from b, seen
     through image row ky) that the full prediction of a body in cell a of band b at
     time t scans: a - 1 .. a + 1, or in a sliding band its window up to the re-base."""
     if SHEARED and db != 0:
-        return sliding_cells(geo, band_x0, fs, a, b, bb, ky, t, fs[F_REBASE])
+        return sliding_cells(geo, band_origin, clock, a, b, bb, ky, t,
+                             clock[0].next_rebase)
     return a - 1, a + 1
 
 
 @jit
-def sync_body(i, t, pos, vel, ang, angv, tloc, geo):
+def sync_body(i, t, bodies, geo):
     """Move body i along its free flight to time t and wrap x into [0, lx)."""
-    dt = t - tloc[i]
+    pos = bodies.pos
+    vel = bodies.vel
+    dt = t - bodies.clock[i]
     x = pos[i, 0] + vel[i, 0] * dt
-    lx = geo[0]
+    lx = geo.lx
     if x >= lx or x < 0.0:
         x -= lx * math.floor(x / lx)
         if x >= lx:
@@ -172,43 +163,43 @@ def sync_body(i, t, pos, vel, ang, angv, tloc, geo):
     pos[i, 0] = x
     pos[i, 1] += vel[i, 1] * dt
     if ROTATING:
-        ang[i] += angv[i] * dt
-    tloc[i] = t
+        bodies.ang[i] += bodies.angv[i] * dt
+    bodies.clock[i] = t
 
 
 @jit
-def cell_insert(i, c, cmem, ccnt, slot, cell):
-    """Append body i to cell c's row of the member table ``cmem`` (cells x capacity)."""
-    k = ccnt[c]
-    if k >= cmem.shape[1]:
+def cell_insert(i, c, cells):
+    """Append body i to cell c's row of the member table (cells x capacity)."""
+    k = cells.occupancy[c]
+    if k >= cells.members.shape[1]:
         raise RuntimeError("granflow: a cell holds more bodies than fit in it without "
                            "overlap (cell capacity exceeded); this is a bug, please report")
-    cmem[c, k] = i
-    ccnt[c] = k + 1
-    slot[i] = k
-    cell[i] = c
+    cells.members[c, k] = i
+    cells.occupancy[c] = k + 1
+    cells.slot[i] = k
+    cells.of_body[i] = c
 
 
 @jit
-def cell_remove(i, cmem, ccnt, slot, cell):
+def cell_remove(i, cells):
     """Remove body i from its cell: the cell's last member takes its slot."""
-    c = cell[i]
-    last = ccnt[c] - 1
-    moved = cmem[c, last]
-    k = slot[i]
-    cmem[c, k] = moved
-    slot[moved] = k
-    ccnt[c] = last
+    c = cells.of_body[i]
+    last = cells.occupancy[c] - 1
+    moved = cells.members[c, last]
+    k = cells.slot[i]
+    cells.members[c, k] = moved
+    cells.slot[moved] = k
+    cells.occupancy[c] = last
 
 
 @jit
-def x_cell_of(x, b, t, geo, band_x0):
+def x_cell_of(x, b, t, geo, band_origin):
     """Index of the cell of band b containing lab x at time t."""
-    lx = geo[0]
-    nx = int(geo[2])
-    xi = x - band_frame(geo, band_x0, b, t)
+    lx = geo.lx
+    nx = geo.nx
+    xi = x - band_frame(geo, band_origin, b, t)
     xi -= lx * math.floor(xi / lx)
-    a = int(xi / geo[4])
+    a = int(xi / geo.cell_width)
     if a >= nx:
         a = nx - 1
     if a < 0:
@@ -217,16 +208,18 @@ def x_cell_of(x, b, t, geo, band_x0):
 
 
 @jit
-def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
+def predict_crossing(i, t, bodies, cells, calendar, geo):
     """Next time body i leaves its cell, and through which side (0 x+, 1 x-, 2 y+, 3 y-)."""
-    lx = geo[0]
-    nx = int(geo[2])
-    w = geo[4]
-    h = geo[5]
-    c = cell[i]
+    pos = bodies.pos
+    vel = bodies.vel
+    lx = geo.lx
+    nx = geo.nx
+    w = geo.cell_width
+    h = geo.cell_height
+    c = cells.of_body[i]
     b = c // nx
     a = c - b * nx
-    dt = t - tloc[i]
+    dt = t - bodies.clock[i]
     x = pos[i, 0] + vel[i, 0] * dt
     y = pos[i, 1] + vel[i, 1] * dt
     best = INF
@@ -240,12 +233,12 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
         kind = 3
     vrel = vel[i, 0]
     if SHEARED:
-        vrel -= geo[6] * ((b + 0.5) * h - 0.5 * geo[1])
+        vrel -= geo.shear_rate * ((b + 0.5) * h - 0.5 * geo.ly)
     if nx > 1:
         # position in the cell, taken about the cell's middle so that it is unambiguous
         # even when the cell is half the box (nx = 2)
-        delta = nearest_image(x - band_frame(geo, band_x0, b, t) - (a + 0.5) * w, lx) \
-            + 0.5 * w
+        delta = nearest_image(x - band_frame(geo, cells.band_origin, b, t) - (a + 0.5) * w,
+                              lx) + 0.5 * w
         if vrel > 0.0:
             tx = (w - delta) / vrel
             if tx < best:
@@ -258,60 +251,69 @@ def predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind):
                 kind = 1
     if best < 0.0:
         best = 0.0
-    cr_t[i] = t + best
-    cr_kind[i] = kind
+    calendar.crossing_time[i] = t + best
+    calendar.crossing_side[i] = kind
 
 
 @jit(inline="always")
-def keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj, wj, j, ky, cnt, best, ev_j, ev_cnt,
-                 ev_ky):
+def keep_earlier(i, t, shape, rx, ry, vx, vy, thi, wi, thj, wj, j, ky, collisions, best,
+                 calendar):
     """Search the pair (i, j) up to the candidate time ``best``; if it touches earlier,
     make j (seen through image row ky) the candidate of i. Returns the new best."""
-    dt = shape_time_to_contact(sp, sp, rx, ry, vx, vy, thi, wi, thj, wj, best - t)
+    dt = shape_time_to_contact(shape, shape, rx, ry, vx, vy, thi, wi, thj, wj, best - t)
     if t + dt < best:
-        ev_j[i] = j
-        ev_cnt[i] = cnt[j]
-        ev_ky[i] = ky
+        calendar.partner[i] = j
+        calendar.partner_collisions[i] = collisions[j]
+        calendar.partner_image[i] = ky
         return t + dt
     return best
 
 
 @jit
-def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
-                       geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns, cand, work):
+def predict_collisions(i, t, components, bodies, cells, calendar, geo, clock, columns,
+                       scratch):
     """Scan the neighbour cells of body i and keep its earliest collision candidate.
 
-    Starts from the current candidate ev_t[i] (set it to inf for a full re-prediction).
-    The search ends at the end of the re-base period, fs[F_REBASE]: every body is
-    re-predicted there, so no later contact is ever executed. That bounds every search
-    (rotating bodies at exactly zero relative velocity that never touch would otherwise
-    be searched forever) and, under shear, where the period is short, makes a full
-    prediction of dumbbells about 8 % cheaper.
+    Starts from the current candidate calendar.pair_time[i] (set it to inf for a full
+    re-prediction). The search ends at the end of the re-base period,
+    clock.next_rebase: every body is re-predicted there, so no later contact is ever
+    executed. That bounds every search (rotating bodies at exactly zero relative
+    velocity that never touch would otherwise be searched forever) and, under shear,
+    where the period is short, makes a full prediction of dumbbells about 8 % cheaper.
     ``columns``: SCAN_ALL, or after a crossing in x only the column that has just come
     into reach (SCAN_RIGHT after x+, SCAN_LEFT after x-). That suffices: the window
     searched in a sliding band only shrinks as time goes on (it ends at the re-base),
     so the cells scanned before the crossing still cover the rest of the stencil.
 
     Rotating shapes: each neighbour whose bounding circle comes within range before the
-    current candidate (at t + t_in) goes into ``cand`` (rows [t_in, rx, ry, vx, vy,
-    th_j, w_j, j, ky], up to len(cand) of them, further ones are searched at once); one
-    within range now gets t_in = r^2 - range^2 (- range^2 if approaching) < 0, so those
-    come first, approaching and near ones before the others. They are then searched in
-    order of t_in, each up to the earliest contact found so far, until t_in passes it
-    (no later one can touch earlier; max(t_in, 0) is a lower bound of the contact time).
-    A shape with an ``earliest_contact`` kernel (BATCHED) searches all rows at once,
-    best first (``work``: its scratch, N_CAND x EARLIEST_CONTACT_WORK_COLS).
+    current candidate (at t + t_in) goes into ``scratch.candidates`` (rows [t_in, rx,
+    ry, vx, vy, th_j, w_j, j, ky], up to N_CAND of them, further ones are searched at
+    once); one within range now gets t_in = r^2 - range^2 (- range^2 if approaching)
+    < 0, so those come first, approaching and near ones before the others. They are
+    then searched in order of t_in, each up to the earliest contact found so far, until
+    t_in passes it (no later one can touch earlier; max(t_in, 0) is a lower bound of
+    the contact time). A shape with an ``earliest_contact`` kernel (BATCHED) searches
+    all rows at once, best first (``scratch.work``: its scratch rows).
     Non-rotating shapes: the kernel is that bounding test itself.
     """
-    lx = geo[0]
-    ly = geo[1]
-    nx = int(geo[2])
-    ny = int(geo[3])
-    rng = geo[7]
-    c = cell[i]
+    sp = components.shape
+    pos = bodies.pos
+    vel = bodies.vel
+    ang = bodies.ang
+    angv = bodies.angv
+    body_clock = bodies.clock
+    collisions = bodies.collisions
+    band_origin = cells.band_origin
+    cand = scratch.candidates
+    lx = geo.lx
+    ly = geo.ly
+    nx = geo.nx
+    ny = geo.ny
+    rng = geo.contact_range
+    c = cells.of_body[i]
     b = c // nx
     a = c - b * nx
-    dti = t - tloc[i]
+    dti = t - body_clock[i]
     xi = pos[i, 0] + vel[i, 0] * dti
     yi = pos[i, 1] + vel[i, 1] * dti
     thi = 0.0
@@ -319,35 +321,35 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
     if ROTATING:
         thi = ang[i] + angv[i] * dti
         wi = angv[i]
-    offset = fs[F_OFFSET]
+    offset = clock[0].shear_offset
     if SHEARED:
-        offset += geo[6] * ly * t
-    limit = ev_t[i]
-    if fs[F_REBASE] < limit:
-        limit = fs[F_REBASE]
+        offset += geo.shear_rate * ly * t
+    limit = calendar.pair_time[i]
+    if clock[0].next_rebase < limit:
+        limit = clock[0].next_rebase
     best = limit
     n_cand = 0
     for db in range(-1, 2):
         bb, ky = neighbour_band(b, db, ny)
-        c_lo, c_hi = stencil_columns(geo, band_x0, fs, a, b, bb, ky, db, t)
+        c_lo, c_hi = stencil_columns(geo, band_origin, clock, a, b, bb, ky, db, t)
         if columns == SCAN_RIGHT:
             c_lo = c_hi
         elif columns == SCAN_LEFT:
             c_hi = c_lo
-        sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
-        w = geo[4]
+        sx, sy, svx = boundary_image(components.boundary, lx, ly, offset, ky)
+        w = geo.cell_width
         # every cc is visited: in a small box a cell can come twice, as two images
         for cc in range(c_lo, c_hi + 1):
             ca = wrap_index(cc, nx)
             # the image of the partners in this cell is the one of the cell (cc unwrapped):
             # their x separation lies within one cell width of the cells' centre distance
-            expect = (band_frame(geo, band_x0, b, t) + (a + 0.5) * w) - (
-                band_frame(geo, band_x0, bb, t) + (cc + 0.5) * w + sx)
+            expect = (band_frame(geo, band_origin, b, t) + (a + 0.5) * w) - (
+                band_frame(geo, band_origin, bb, t) + (cc + 0.5) * w + sx)
             cj = bb * nx + ca
-            for member in range(ccnt[cj]):
-                j = cmem[cj, member]
+            for member in range(cells.occupancy[cj]):
+                j = cells.members[cj, member]
                 if j != i or ky != 0 or cc != a:
-                    dtj = t - tloc[j]
+                    dtj = t - body_clock[j]
                     rx = xi - (pos[j, 0] + vel[j, 0] * dtj + sx)
                     rx -= image_multiple(rx - expect, lx)
                     ry = yi - (pos[j, 1] + vel[j, 1] * dtj + sy)
@@ -383,18 +385,19 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
                                 n_cand += 1
                             else:
                                 best = keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, thj,
-                                                    angv[j], j, ky, cnt, best, ev_j, ev_cnt,
-                                                    ev_ky)
+                                                    angv[j], j, ky, collisions, best,
+                                                    calendar)
                     else:
                         best = keep_earlier(i, t, sp, rx, ry, vx, vy, thi, wi, 0.0, 0.0, j,
-                                            ky, cnt, best, ev_j, ev_cnt, ev_ky)
+                                            ky, collisions, best, calendar)
     if ROTATING and BATCHED and n_cand > 0:
-        k, dt = shape_earliest_contact(sp, sp, thi, wi, cand, n_cand, best - t, work)
+        k, dt = shape_earliest_contact(sp, sp, thi, wi, cand, n_cand, best - t,
+                                       scratch.work)
         if k >= 0 and t + dt < best:
             j = int(cand[k, 7])
-            ev_j[i] = j
-            ev_cnt[i] = cnt[j]
-            ev_ky[i] = int(cand[k, 8])
+            calendar.partner[i] = j
+            calendar.partner_collisions[i] = collisions[j]
+            calendar.partner_image[i] = int(cand[k, 8])
             best = t + dt
     elif ROTATING:
         while n_cand > 0:
@@ -406,32 +409,37 @@ def predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
             if row[0] > best - t:
                 break
             best = keep_earlier(i, t, sp, row[1], row[2], row[3], row[4], thi, wi, row[5],
-                                row[6], int(row[7]), int(row[8]), cnt, best, ev_j, ev_cnt,
-                                ev_ky)
+                                row[6], int(row[7]), int(row[8]), collisions, best,
+                                calendar)
             n_cand -= 1
             for col in range(CAND_COLS):
                 cand[k, col] = cand[n_cand, col]
     if best < limit:  # else the old candidate stands (or none: inf)
-        ev_t[i] = best
+        calendar.pair_time[i] = best
 
 
 @jit
-def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j, ev_ky,
-            lastc, burst, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
-    """Execute the predicted collision of body i with its candidate partner at time t.
-
-    Returns True if the collapse threshold was crossed.
+def collide(i, t, components, bodies, calendar, geo, clock, counts, log):
+    """Execute the predicted collision of body i with its candidate partner at time t
+    (``collision.execute_collision``), count it, log it and update the bodies'
+    collision streaks. Returns True if the collapse threshold was crossed.
     """
-    j = ev_j[i]
-    ky = ev_ky[i]
-    lx = geo[0]
-    ly = geo[1]
-    sync_body(i, t, pos, vel, ang, angv, tloc, geo)
-    sync_body(j, t, pos, vel, ang, angv, tloc, geo)
-    offset = fs[F_OFFSET]
+    pos = bodies.pos
+    vel = bodies.vel
+    ang = bodies.ang
+    angv = bodies.angv
+    last_collision = bodies.last_collision
+    streak = bodies.streak
+    j = calendar.partner[i]
+    ky = calendar.partner_image[i]
+    lx = geo.lx
+    ly = geo.ly
+    sync_body(i, t, bodies, geo)
+    sync_body(j, t, bodies, geo)
+    offset = clock[0].shear_offset
     if SHEARED:
-        offset += geo[6] * ly * t
-    sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
+        offset += geo.shear_rate * ly * t
+    sx, sy, svx = boundary_image(components.boundary, lx, ly, offset, ky)
     rx = pos[i, 0] - pos[j, 0] - sx
     rx -= lx * math.floor(rx / lx + 0.5)
     ry = pos[i, 1] - pos[j, 1] - sy
@@ -446,12 +454,15 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
         wj = angv[j]
     gx = vel[i, 0] - vel[j, 0] - svx
     gy = vel[i, 1] - vel[j, 1]
-    hit = execute_collision(shape_contact, rule_impulse, ROTATING, DISSIPATIVE, sp, rp, rx,
-                            ry, gx, gy, thi, wi, thj, wj, t - lastc[i], t - lastc[j])
-    cnt[i] += 1
-    cnt[j] += 1
+    hit = execute_collision(shape_contact, rule_impulse, ROTATING, DISSIPATIVE,
+                            components.shape, components.rule, rx, ry, gx, gy, thi, wi,
+                            thj, wj, t - last_collision[i], t - last_collision[j])
+    bodies.collisions[i] += 1
+    bodies.collisions[j] += 1
+    now = clock[0]
+    tally = counts[0]
     if not hit.approaching:
-        ic[I_GRAZE] += 1
+        tally.grazing += 1
     else:
         vel[i, 0] += hit.dvx
         vel[i, 1] += hit.dvy
@@ -461,49 +472,47 @@ def collide(i, t, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs, ic, ev_j,
             angv[i] += hit.dwi
             angv[j] += hit.dwj
         if DISSIPATIVE:
-            fs[F_ELOST] += hit.energy_lost
-        ic[I_COLL] += 1
+            now.energy_lost += hit.energy_lost
+        tally.collisions += 1
         if RECORD:
-            k = ic[I_LOG]
-            log_collision(k, fs[F_ELAPSED] + t, i, j, hit.px, hit.py, rx, ry, hit.cax,
-                          hit.cay, hit.energy_lost, log_t, log_i, log_j, log_p, log_r,
-                          log_c, log_e)
-            ic[I_LOG] = k + 1
+            k = tally.logged
+            log_collision(log, k, now.elapsed + t, i, j, hit, rx, ry)
+            tally.logged = k + 1
     collapsed = False
     for b in (i, j):
-        if t - lastc[b] < fs[F_COLLAPSE_DT]:
-            burst[b] += 1
-            if burst[b] > ic[I_COLLAPSE_N]:
+        if t - last_collision[b] < now.collapse_interval:
+            streak[b] += 1
+            if streak[b] > tally.collapse_count:
                 collapsed = True
         else:
-            burst[b] = 0
-        lastc[b] = t
+            streak[b] = 0
+        last_collision[b] = t
     if collapsed:
-        ic[I_COLLAPSE_I] = i
-        ic[I_COLLAPSE_J] = j
-        fs[F_T_COLLAPSE] = fs[F_ELAPSED] + t
+        tally.collapse_body = i
+        tally.collapse_partner = j
+        now.collapse_time = now.elapsed + t
     return collapsed
 
 
 @jit
-def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo, band_x0, fs,
-          ev_t, cr_kind):
+def cross(i, t, bodies, cells, calendar, geo, clock):
     """Move body i into the neighbouring cell through the side it is crossing.
 
     Crossing the top or bottom of the box applies the boundary's wrap (x shifted by
     the shear offset, v_x by the image velocity); the body's counter then moves, so
     candidates that saw it through the old image row become stale.
     """
-    lx = geo[0]
-    ly = geo[1]
-    nx = int(geo[2])
-    ny = int(geo[3])
-    sync_body(i, t, pos, vel, ang, angv, tloc, geo)
-    c = cell[i]
+    pos = bodies.pos
+    lx = geo.lx
+    ly = geo.ly
+    nx = geo.nx
+    ny = geo.ny
+    sync_body(i, t, bodies, geo)
+    c = cells.of_body[i]
     b = c // nx
     a = c - b * nx
-    kind = cr_kind[i]
-    cell_remove(i, cmem, ccnt, slot, cell)
+    kind = calendar.crossing_side[i]
+    cell_remove(i, cells)
     if kind == 0:
         a = a + 1 if a + 1 < nx else 0
     elif kind == 1:
@@ -520,82 +529,86 @@ def cross(i, t, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo, ban
         if ky != 0:
             pos[i, 1] -= ky * ly
             if SHEARED:
-                offset = fs[F_OFFSET] + geo[6] * ly * t
+                offset = clock[0].shear_offset + geo.shear_rate * ly * t
                 x = pos[i, 0] - ky * offset
                 x -= lx * math.floor(x / lx)
                 if x >= lx:
                     x -= lx
                 pos[i, 0] = x
-                vel[i, 0] -= ky * geo[6] * ly
-            cnt[i] += 1
-            ev_t[i] = INF
+                bodies.vel[i, 0] -= ky * geo.shear_rate * ly
+            bodies.collisions[i] += 1
+            calendar.pair_time[i] = INF
         if SHEARED:
-            a = x_cell_of(pos[i, 0], b, t, geo, band_x0)
-    cell_insert(i, b * nx + a, cmem, ccnt, slot, cell)
+            a = x_cell_of(pos[i, 0], b, t, geo, cells.band_origin)
+    cell_insert(i, b * nx + a, cells)
 
 
 @jit
-def predict_all(t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
-                fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, cand, work):
-    """Full prediction for every body, then rebuild the event queue (``cand``,
-    ``work``: scratch of ``predict_collisions``)."""
-    n = len(tloc)
+def predict_all(t, components, bodies, cells, calendar, geo, clock, scratch):
+    """Full prediction for every body, then rebuild the event queue."""
+    n = len(bodies.clock)
     for i in range(n):
-        ev_t[i] = INF
+        calendar.pair_time[i] = INF
     for i in range(n):
-        predict_crossing(i, t, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
-        predict_collisions(i, t, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt,
-                           geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL, cand, work)
-    queue_build(queue, qoff, ev_t, cr_t, n)
+        predict_crossing(i, t, bodies, cells, calendar, geo)
+        predict_collisions(i, t, components, bodies, cells, calendar, geo, clock, SCAN_ALL,
+                           scratch)
+    queue_build(calendar.queue, calendar.queue_levels, calendar.pair_time,
+                calendar.crossing_time, n)
 
 
 @jit
-def build_queue(queue, qoff, ev_t, cr_t, n):
+def build_queue(calendar):
     """The event queue of the bodies' current keys (e.g. after restoring a checkpoint)."""
-    queue_build(queue, qoff, ev_t, cr_t, n)
+    queue_build(calendar.queue, calendar.queue_levels, calendar.pair_time,
+                calendar.crossing_time, len(calendar.pair_time))
 
 
 @jit
-def assign_cells(pos, cell, cmem, ccnt, slot, geo, band_x0):
+def assign_cells(pos, cells, geo):
     """Put every body (positions at t = 0, y in [0, ly)) into its cell.
 
     Returns the largest number of bodies in one cell; if that exceeds the capacity
-    (columns of ``cmem``) nothing is inserted and the caller must enlarge ``cmem``.
+    (columns of ``cells.members``) nothing is inserted and the caller must enlarge it.
     """
-    nx = int(geo[2])
-    ny = int(geo[3])
-    h = geo[5]
-    for c in range(len(ccnt)):
-        ccnt[c] = 0
+    nx = geo.nx
+    ny = geo.ny
+    h = geo.cell_height
+    cell = cells.of_body
+    occupancy = cells.occupancy
+    for c in range(len(occupancy)):
+        occupancy[c] = 0
     for i in range(len(cell)):
         b = int(pos[i, 1] / h)
         if b >= ny:
             b = ny - 1
         if b < 0:
             b = 0
-        cell[i] = b * nx + x_cell_of(pos[i, 0], b, 0.0, geo, band_x0)
-        ccnt[cell[i]] += 1
+        cell[i] = b * nx + x_cell_of(pos[i, 0], b, 0.0, geo, cells.band_origin)
+        occupancy[cell[i]] += 1
     most = 0
-    for c in range(len(ccnt)):
-        most = max(most, ccnt[c])
-        ccnt[c] = 0
-    if most > cmem.shape[1]:
+    for c in range(len(occupancy)):
+        most = max(most, occupancy[c])
+        occupancy[c] = 0
+    if most > cells.members.shape[1]:
         return most
     for i in range(len(cell)):
-        cell_insert(i, cell[i], cmem, ccnt, slot, cell)
+        cell_insert(i, cell[i], cells)
     return most
 
 
 @jit
-def overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs, tol, out):
+def overlapping_pairs(components, pos, ang, cells, geo, clock, tol, out):
     """Pairs (i < j, any image) whose signed gap is below -tol, at t = 0.
 
     Writes up to len(out) pairs into out and returns how many there are in all.
     """
-    lx = geo[0]
-    ly = geo[1]
-    nx = int(geo[2])
-    ny = int(geo[3])
+    sp = components.shape
+    lx = geo.lx
+    ly = geo.ly
+    nx = geo.nx
+    ny = geo.ny
+    cell = cells.of_body
     count = 0
     for i in range(len(cell)):
         b = cell[i] // nx
@@ -605,15 +618,17 @@ def overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs, tol,
             c_lo = a - 1
             c_hi = a + 1
             if SHEARED and db != 0:
-                c_lo, c_hi = sliding_cells(geo, band_x0, fs, a, b, bb, ky, 0.0, 0.0)
+                c_lo, c_hi = sliding_cells(geo, cells.band_origin, clock, a, b, bb, ky,
+                                           0.0, 0.0)
             ncell = c_hi - c_lo + 1
             if ncell > nx:
                 ncell = nx
-            sx, sy, svx = boundary_image(bp, lx, ly, fs[F_OFFSET], ky)
+            sx, sy, svx = boundary_image(components.boundary, lx, ly,
+                                         clock[0].shear_offset, ky)
             for cc in range(c_lo, c_lo + ncell):
                 ca = bb * nx + wrap_index(cc, nx)
-                for member in range(ccnt[ca]):
-                    j = cmem[ca, member]
+                for member in range(cells.occupancy[ca]):
+                    j = cells.members[ca, member]
                     if j > i:
                         rx = pos[i, 0] - pos[j, 0] - sx
                         rx -= lx * math.floor(rx / lx + 0.5)
@@ -627,8 +642,7 @@ def overlapping_pairs(sp, bp, pos, ang, cell, cmem, ccnt, geo, band_x0, fs, tol,
 
 
 @jit
-def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0, fs,
-           ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, cand, work):
+def rebase(t0, components, bodies, cells, calendar, geo, clock, scratch):
     """Move every body to t0 and make t0 the new zero of time (precision for long runs).
 
     The band frames and the shear offset advance to t0. If the re-base period ends at
@@ -636,68 +650,71 @@ def rebase(t0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, ba
     end; under shear the cells searched in sliding bands cover one period). Keys shift
     uniformly, which leaves the event queue valid.
     """
-    n = len(tloc)
-    lx = geo[0]
+    n = len(bodies.clock)
+    lx = geo.lx
     for i in range(n):
-        sync_body(i, t0, pos, vel, ang, angv, tloc, geo)
-        tloc[i] = 0.0
-        ev_t[i] -= t0
-        cr_t[i] -= t0
-        lastc[i] -= t0
+        sync_body(i, t0, bodies, geo)
+        bodies.clock[i] = 0.0
+        calendar.pair_time[i] -= t0
+        calendar.crossing_time[i] -= t0
+        bodies.last_collision[i] -= t0
+    queue = calendar.queue
     for k in range(len(queue)):
         queue[k, 0] -= t0
+    now = clock[0]
     if SHEARED:
-        for b in range(len(band_x0)):
-            x0 = band_frame(geo, band_x0, b, t0)
-            band_x0[b] = x0 - lx * math.floor(x0 / lx)
-        off = fs[F_OFFSET] + geo[6] * geo[1] * t0
-        fs[F_OFFSET] = off - lx * math.floor(off / lx)
-    fs[F_ELAPSED] += t0
-    fs[F_REBASE] -= t0
-    if fs[F_REBASE] <= 0.0:
-        fs[F_REBASE] = fs[F_PERIOD]
-        predict_all(0.0, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
-                    band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff,
-                    cand, work)
+        band_origin = cells.band_origin
+        for b in range(len(band_origin)):
+            x0 = band_frame(geo, band_origin, b, t0)
+            band_origin[b] = x0 - lx * math.floor(x0 / lx)
+        off = now.shear_offset + geo.shear_rate * geo.ly * t0
+        now.shear_offset = off - lx * math.floor(off / lx)
+    now.elapsed += t0
+    now.next_rebase -= t0
+    if now.next_rebase <= 0.0:
+        now.next_rebase = now.rebase_period
+        predict_all(0.0, components, bodies, cells, calendar, geo, clock, scratch)
 
 
 @jit(inline="always")
-def prefetch_calendar_path(r, queue, qoff):
+def prefetch_calendar_path(r, calendar):
     """Prefetch the calendar entries ``queue_update(r)`` reads below the top levels
     (which stay in cache), from r's own leaf (level 1's line) up."""
+    qoff = calendar.queue_levels
     for level in range(1, min(len(qoff) - 1, QUEUE_PREFETCH_LEVELS + 1)):
-        prefetch(queue, queue_path_lines(qoff, r, level))
+        prefetch(calendar.queue, queue_path_lines(qoff, r, level))
 
 
 @jit(inline="always")
-def prefetch_entries(r, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, lastc, queue, qoff):
+def prefetch_entries(r, bodies, cells, calendar):
     """Prefetch stage 1 for body r: its record, event entries and calendar path (with
-    event records, event_records.py, the entries are two lines, ``lastc`` the second:
-    the rest hit them; the partner's second line is not worth it, docs/performance.md)."""
-    prefetch(pos, r)
-    prefetch(cell, r)
-    prefetch(ev_t, r)
-    prefetch(ev_j, r)
-    prefetch(ev_cnt, r)
-    prefetch(cr_t, r)
-    prefetch(cr_kind, r)
-    prefetch(lastc, r)
-    prefetch_calendar_path(r, queue, qoff)
+    event records, event_records.py, the entries are two lines, ``last_collision`` the
+    second: the rest hit them; the partner's second line is not worth it,
+    docs/performance.md)."""
+    prefetch(bodies.pos, r)
+    prefetch(cells.of_body, r)
+    prefetch(calendar.pair_time, r)
+    prefetch(calendar.partner, r)
+    prefetch(calendar.partner_collisions, r)
+    prefetch(calendar.crossing_time, r)
+    prefetch(calendar.crossing_side, r)
+    prefetch(bodies.last_collision, r)
+    prefetch_calendar_path(r, calendar)
 
 
 @jit(inline="always")
-def next_cell(r, cell, geo, ev_t, cr_t, cr_kind):
+def next_cell(r, cells, calendar, geo):
     """The cell body r scans from at its next event: its cell, or if that event is a
     crossing the cell it enters (under shear a y crossing can also move it one column;
     then a neighbour of that cell: only a prefetch hint depends on it)."""
-    c = cell[r]
-    if cr_t[r] > ev_t[r]:
+    c = cells.of_body[r]
+    if calendar.crossing_time[r] > calendar.pair_time[r]:
         return c
-    nx = int(geo[2])
-    ny = int(geo[3])
+    nx = geo.nx
+    ny = geo.ny
     b = c // nx
     a = c - b * nx
-    kind = cr_kind[r]
+    kind = calendar.crossing_side[r]
     if kind == 0:
         a = wrap_index(a + 1, nx)
     elif kind == 1:
@@ -708,129 +725,124 @@ def next_cell(r, cell, geo, ev_t, cr_t, cr_kind):
 
 
 @jit(inline="always")
-def prefetch_stencil(c, t, pos, cmem, ccnt, geo, band_x0, fs, members):
+def prefetch_stencil(c, t, bodies, cells, geo, clock, members):
     """Prefetch the member rows of the cells a full prediction from cell c at time t
     (or later in the re-base period) scans, or with ``members`` (the rows arrived) the
     records of their members."""
-    nx = int(geo[2])
-    ny = int(geo[3])
+    nx = geo.nx
+    ny = geo.ny
     b = c // nx
     a = c - b * nx
     for db in range(-1, 2):
         bb, ky = neighbour_band(b, db, ny)
-        c_lo, c_hi = stencil_columns(geo, band_x0, fs, a, b, bb, ky, db, t)
+        c_lo, c_hi = stencil_columns(geo, cells.band_origin, clock, a, b, bb, ky, db, t)
         for cc in range(c_lo, c_hi + 1):
             cj = bb * nx + wrap_index(cc, nx)
             if members:
-                for member in range(ccnt[cj]):
-                    prefetch(pos, cmem[cj, member])
+                for member in range(cells.occupancy[cj]):
+                    prefetch(bodies.pos, cells.members[cj, member])
             else:
-                prefetch(cmem, cj)
-                prefetch(ccnt, cj)
+                prefetch(cells.members, cj)
+                prefetch(cells.occupancy, cj)
 
 
 @jit(inline="always")
-def prefetch_cells(r, t, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t, ev_j, cr_t,
-                   cr_kind, queue, qoff):
+def prefetch_cells(r, t, bodies, cells, calendar, geo, clock):
     """Prefetch stage 2 for body r (stage 1 arrived): its candidate partner's record,
     counter, cell and calendar path, and the member rows of the stencil r will scan."""
-    j = ev_j[r]
-    prefetch(pos, j)
-    prefetch(cnt, j)
-    prefetch(cell, j)
-    prefetch_calendar_path(j, queue, qoff)
-    prefetch_stencil(next_cell(r, cell, geo, ev_t, cr_t, cr_kind), t, pos, cmem, ccnt, geo,
-                     band_x0, fs, False)
+    j = calendar.partner[r]
+    prefetch(bodies.pos, j)
+    prefetch(bodies.collisions, j)
+    prefetch(cells.of_body, j)
+    prefetch_calendar_path(j, calendar)
+    prefetch_stencil(next_cell(r, cells, calendar, geo), t, bodies, cells, geo, clock,
+                     False)
+
+
+@jit(inline="always")
+def repredict(i, t, components, bodies, cells, calendar, geo, clock, columns, scratch,
+              nxt):
+    """Predict body i's next collision (``columns`` of its stencil: ``SCAN_*``) after
+    its crossing or a stale candidate, and put its key in the calendar (with PREFETCH,
+    stage 2 for the next event's body ``nxt`` first)."""
+    if PREFETCH and nxt >= 0:
+        prefetch_cells(nxt, t, bodies, cells, calendar, geo, clock)
+    predict_collisions(i, t, components, bodies, cells, calendar, geo, clock, columns,
+                       scratch)
+    queue_update(calendar.queue, calendar.queue_levels, calendar.pair_time,
+                 calendar.crossing_time, i)
 
 
 @jit
-def run(t_stop, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
-        band_x0, fs, ic, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, burst,
-        cand, work, log_t, log_i, log_j, log_p, log_r, log_c, log_e):
+def run(t_stop, components, bodies, cells, calendar, geo, clock, counts, scratch, log):
     """Process events until t_stop (then every body is synchronised and time re-based to
     t_stop), until the collision log is full, or until collapse. Returns the status."""
-    log_cap = len(log_t)
+    log_cap = len(log.time)
+    now = clock[0]
+    tally = counts[0]
+    pair_time = calendar.pair_time
+    crossing_time = calendar.crossing_time
     while True:
-        if RECORD and ic[I_LOG] >= log_cap:
+        if RECORD and tally.logged >= log_cap:
             return 1
-        i, te = queue_root(queue, qoff)
+        i, te = queue_root(calendar.queue, calendar.queue_levels)
         if PREFETCH:
             # stage 3 for this event's body, and the cell rows of its partner's stencil
-            prefetch_stencil(next_cell(i, cell, geo, ev_t, cr_t, cr_kind), te, pos, cmem,
-                             ccnt, geo, band_x0, fs, True)
-            prefetch_stencil(cell[ev_j[i]], te, pos, cmem, ccnt, geo, band_x0, fs, False)
-        t_rb = fs[F_REBASE]
+            prefetch_stencil(next_cell(i, cells, calendar, geo), te, bodies, cells, geo,
+                             clock, True)
+            prefetch_stencil(cells.of_body[calendar.partner[i]], te, bodies, cells, geo,
+                             clock, False)
+        t_rb = now.next_rebase
         if t_rb < te and t_rb < t_stop:
-            rebase(t_rb, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
-                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc,
-                   cand, work)
+            rebase(t_rb, components, bodies, cells, calendar, geo, clock, scratch)
             t_stop -= t_rb
-            ic[I_REBASE] += 1
+            tally.rebases += 1
             continue
         if te > t_stop:
             break
-        fs[F_T] = te
-        ic[I_EVENTS] += 1
+        now.t = te
+        tally.events += 1
         nxt = -1
         if PREFETCH:
-            nxt = queue_runner_up(queue, qoff)
+            nxt = queue_runner_up(calendar.queue, calendar.queue_levels)
             if nxt >= 0:
-                prefetch_entries(nxt, pos, cell, ev_t, ev_j, ev_cnt, cr_t, cr_kind, lastc,
-                                 queue, qoff)
-        if cr_t[i] <= ev_t[i]:
-            ic[I_CROSS] += 1
-            kind = cr_kind[i]
-            cross(i, te, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, slot, geo,
-                  band_x0, fs, ev_t, cr_kind)
+                prefetch_entries(nxt, bodies, cells, calendar)
+        if crossing_time[i] <= pair_time[i]:
+            tally.crossings += 1
+            kind = calendar.crossing_side[i]
+            cross(i, te, bodies, cells, calendar, geo, clock)
             columns = SCAN_RIGHT if kind == 0 else (SCAN_LEFT if kind == 1 else SCAN_ALL)
-            predict_crossing(i, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
-            if PREFETCH and nxt >= 0:
-                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t,
-                               ev_j, cr_t, cr_kind, queue, qoff)
-            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
-                               ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, columns,
-                               cand, work)
-            queue_update(queue, qoff, ev_t, cr_t, i)
+            predict_crossing(i, te, bodies, cells, calendar, geo)
+            repredict(i, te, components, bodies, cells, calendar, geo, clock, columns,
+                      scratch, nxt)
             continue
-        j = ev_j[i]
-        if cnt[j] != ev_cnt[i]:
-            ic[I_STALE] += 1
-            ev_t[i] = INF
-            if PREFETCH and nxt >= 0:
-                prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t,
-                               ev_j, cr_t, cr_kind, queue, qoff)
-            predict_collisions(i, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
-                               ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
-                               cand, work)
-            queue_update(queue, qoff, ev_t, cr_t, i)
+        j = calendar.partner[i]
+        if bodies.collisions[j] != calendar.partner_collisions[i]:
+            tally.stale += 1
+            pair_time[i] = INF
+            repredict(i, te, components, bodies, cells, calendar, geo, clock, SCAN_ALL,
+                      scratch, nxt)
             continue
-        collapsed = collide(i, te, sp, rp, bp, pos, vel, ang, angv, tloc, cnt, geo, fs,
-                            ic, ev_j, ev_ky, lastc, burst, log_t, log_i, log_j, log_p,
-                            log_r, log_c, log_e)
+        collapsed = collide(i, te, components, bodies, calendar, geo, clock, counts, log)
         for b in (i, j):
-            ev_t[b] = INF
-            predict_crossing(b, te, pos, vel, tloc, cell, geo, band_x0, cr_t, cr_kind)
+            pair_time[b] = INF
+            predict_crossing(b, te, bodies, cells, calendar, geo)
         if PREFETCH and nxt >= 0:
-            prefetch_cells(nxt, te, pos, cnt, cell, cmem, ccnt, geo, band_x0, fs, ev_t, ev_j,
-                           cr_t, cr_kind, queue, qoff)
+            prefetch_cells(nxt, te, bodies, cells, calendar, geo, clock)
         for b in (i, j):
-            predict_collisions(b, te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem,
-                               ccnt, geo, band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, SCAN_ALL,
-                               cand, work)
+            predict_collisions(b, te, components, bodies, cells, calendar, geo, clock,
+                               SCAN_ALL, scratch)
             if PREFETCH and b == i:
                 # the partner's stencil rows (prefetched when this event started) are
                 # in: now the records of their members, which j's prediction reads
-                prefetch_stencil(cell[j], te, pos, cmem, ccnt, geo, band_x0, fs, True)
-            queue_update(queue, qoff, ev_t, cr_t, b)
+                prefetch_stencil(cells.of_body[j], te, bodies, cells, geo, clock, True)
+            queue_update(calendar.queue, calendar.queue_levels, pair_time, crossing_time, b)
         if collapsed:
             # the state at the collapse: every body synchronised to its time, which
             # becomes the new zero (as at t_stop below)
-            rebase(te, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo,
-                   band_x0, fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff,
-                   lastc, cand, work)
-            fs[F_T] = 0.0
+            rebase(te, components, bodies, cells, calendar, geo, clock, scratch)
+            now.t = 0.0
             return 2
-    rebase(t_stop, sp, bp, pos, vel, ang, angv, tloc, cnt, cell, cmem, ccnt, geo, band_x0,
-           fs, ev_t, ev_j, ev_cnt, ev_ky, cr_t, cr_kind, queue, qoff, lastc, cand, work)
-    fs[F_T] = 0.0
+    rebase(t_stop, components, bodies, cells, calendar, geo, clock, scratch)
+    now.t = 0.0
     return 0

@@ -1,14 +1,14 @@
-"""``Retrospective(dt)``: the paper's time-stepped hard-body integrator (DESIGN section 5).
+"""``Retrospective(dt)``: the paper's time-stepped hard-body integrator (docs/engine.md).
 
-Rebertus & Sando (1977), Allen, Frenkel & Talbot (1989), as the paper (section 2) uses
-it: advance every body by dt as if alone, find the pairs that now overlap, solve for
-each its contact time inside the step, treat in time order only the first collision of
-each body (dropping secondary ones), rewind each pair to contact, collide, advance to the
-step end; if an overlap remains, restart the step with dt halved, and let dt grow back
+Rebertus & Sando (1977), Allen, Frenkel & Talbot (1989), as the paper uses it: advance
+every body by dt as if alone, find the pairs that now overlap, solve for each its
+contact time inside the step, treat in time order only the first collision of each body
+(dropping secondary ones), rewind each pair to contact, collide, advance to the step
+end; if an overlap remains, restart the step with dt halved, and let dt grow back
 (doubling, up to the given dt) after ``grow_after`` successful steps in a row. The
 compiled loop is ``retrospective_loop.py``, specialised per scene by
-``granflow.codegen`` from the same ``Shape``, ``CollisionRule`` and ``Boundary``
-kernels as ``EventDriven``.
+``granflow.codegen`` from the same ``Shape``, ``CollisionRule`` and ``Boundary`` kernels
+as ``EventDriven``.
 
 It is approximate, and counts what it gets wrong (``engine.counters``):
 
@@ -29,32 +29,24 @@ It is approximate, and counts what it gets wrong (``engine.counters``):
   found not approaching).
 """
 
-import math
-
 import attrs
 import numpy as np
 
 from .._validate import positive
-from ..collision_log import CollisionLog
-from ..errors import ParameterError
 from ..codegen import specialised
-from . import retrospective_loop as R
-from .base import CheckpointArrays, Integrator
-from .event_driven import OVERLAP_TOL, cell_geometry, prepared_state
+from ..errors import ParameterError
+from .base import Integrator, LoopEngine, component_kernels
+from .box import prepared_state
+from .loop_state import (STEP_CLOCK, STEP_COUNTS, TRIAL_TALLY, CellList, SteppedBodies,
+                         StepStart, Trial, record_view)
 
-CHECKPOINT_ARRAYS = ("geo", "pos", "vel", "ang", "angv", "lastc", "fs", "ic")
+GROUPS = ("bodies",)
 
 
 def loop_for(scene, record, diagnose):
     """The compiled retrospective loop module for this scene's component types."""
-    shape, rule, boundary = scene.shape, scene.rule, scene.boundary
-    sk, rk, bk = shape.kernels(), rule.kernels(), boundary.kernels()
-    kernels = {"shape_time_to_contact": sk.time_to_contact, "shape_contact": sk.contact,
-               "shape_gap": sk.gap, "rule_impulse": rk.impulse,
-               "boundary_image": bk.image}
-    flags = {"SHEARED": boundary.sheared, "ROTATING": type(shape).rotating,
-             "DISSIPATIVE": rule.dissipative, "RECORD": bool(record),
-             "DIAGNOSE": bool(diagnose)}
+    kernels, flags = component_kernels(scene, record)
+    flags["DIAGNOSE"] = bool(diagnose)
     return specialised("integrators/retrospective_loop.py", kernels, flags)
 
 
@@ -80,11 +72,12 @@ class Retrospective(Integrator):
     adaptive: halve a step that leaves an overlap and retry (down to
     dt / 2^max_halvings), and double the step back towards dt after ``grow_after``
     accepted steps in a row; False keeps dt fixed and only counts the overlaps.
-    grow_after: 2 by default. Measured (granflow/bench/engine/retrospective_grow_after.py, 013a13e)
-    on 216 sheared dumbbells (L/D 1, e 0.8, dt 0.02 and 0.2, CPU time per unit strain):
-    at area fraction 0.7, 1.06 s with 1 (every other attempt fails: 2.0 attempts per
-    step), 0.95-1.00 s with 2 (1.42), 1.07 s with 4, 1.35-1.40 s with 8, 2.6 s with 64
-    (the step stays small too long); at area fraction 0.3 the same order.
+    grow_after: 2 by default. Measured (``python -m
+    granflow.bench.engine.retrospective_grow_after``) on 216 sheared dumbbells (L/D 1,
+    e 0.8, dt 0.02 and 0.2, CPU time per unit strain): at area fraction 0.7, 1.06 s
+    with 1 (every other attempt fails: 2.0 attempts per step), 0.95-1.00 s with 2
+    (1.42), 1.07 s with 4, 1.35-1.40 s with 8, 2.6 s with 64 (the step stays small too
+    long); at area fraction 0.3 the same order.
     diagnose: audit every step for missed collisions (``counters["missed"]``).
     log_capacity: collisions buffered in compiled code before they are handed to Python.
     """
@@ -110,131 +103,92 @@ class Retrospective(Integrator):
                 "grow_after": self.grow_after}
 
 
-class RetrospectiveEngine(CheckpointArrays):
-    """The arrays and compiled loop of one system run by ``Retrospective``."""
+class RetrospectiveEngine(LoopEngine):
+    """The state and compiled loop of one system run by ``Retrospective``."""
 
-    CHECKPOINT_ARRAYS = CHECKPOINT_ARRAYS
+    GROUPS = GROUPS
+    CLOCK = STEP_CLOCK
+    COUNTS = STEP_COUNTS
 
     def __init__(self, integrator, scene, state):
         state = prepared_state(scene, state)
-        self._take_bodies(integrator, scene, state)
-        shape, boundary = scene.shape, scene.boundary
-        n = state.n
-        cell_geometry(shape, boundary, state.box)  # refuses boxes under 3 ranges
-        rng = 2.0 * shape.bounding_radius
-        lx, ly = (float(v) for v in state.box)
-        self.geo = np.array([lx, ly, rng, boundary.shear_rate, OVERLAP_TOL * rng])
-        self.lastc = np.full(n, -np.inf)
-        self.fs = np.zeros(8)
-        self.fs[R.F_OFFSET] = state.shear_offset
-        self.fs[R.F_DT] = integrator.dt
-        self.fs[R.F_DT_USER] = integrator.dt
-        self.fs[R.F_DT_MIN] = integrator.dt * 0.5 ** integrator.max_halvings
-        self.ic = np.zeros(R.NCOUNT, np.int64)
-        self.ic[R.I_ADAPTIVE] = int(integrator.adaptive)
-        self.ic[R.I_GROW_AFTER] = integrator.grow_after
-        self._setup(scene)
+        pos, vel, ang, angv = self._take_bodies(integrator, scene, state)
+        self.bodies = SteppedBodies(pos, vel, ang, angv, np.full(state.n, -np.inf))
+        now = self.clock[0]
+        now["step"] = integrator.dt
+        now["user_step"] = integrator.dt
+        now["smallest_step"] = integrator.dt * 0.5 ** integrator.max_halvings
+        self.counts[0]["adaptive"] = int(integrator.adaptive)
+        self.counts[0]["grow_after"] = integrator.grow_after
+        self._work_arrays()
         self._refuse_overlaps()
 
-    def _setup(self, scene):
-        """Work arrays (not part of the checkpoint: rebuilt every step)."""
-        n = len(self.pos)
-        self.sp = scene.shape.params()
-        self.rp = scene.rule.params()
-        self.bp = scene.boundary.params()
-        lx, ly, rng = self.geo[:3]
-        cells = max(1, int(lx / (rng * (1.0 + 1e-9)))) * max(1, int(ly / (rng * (
-            1.0 + 1e-9))))
-        self.head = np.full(cells, -1, np.int64)
-        self.nxt = np.full(n, -1, np.int64)
-        self.pos0 = np.zeros((n, 2))
-        self.vel0 = np.zeros((n, 2))
-        self.ang0 = np.zeros(n)
-        self.angv0 = np.zeros(n)
-        self.tcol = np.full(n, np.inf)
-        self.partner = np.full(n, -1, np.int64)
-        self.dv = np.zeros((n, 2))
-        self.dw = np.zeros(n)
-        self.loops = {}
+    def _work_arrays(self):
+        """The step start, the attempt and the cell lists (not part of the checkpoint:
+        rebuilt every step)."""
+        n = len(self.bodies.pos)
+        geo = self.geo
+        cells = max(1, int(geo.lx / (geo.contact_range * (1.0 + 1e-9)))) * max(
+            1, int(geo.ly / (geo.contact_range * (1.0 + 1e-9))))
+        self.cell_list = CellList(np.full(cells, -1, np.int64), np.full(n, -1, np.int64))
+        self.start = StepStart(np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.zeros(n))
+        self.trial = Trial(np.full(n, np.inf), np.full(n, -1, np.int64), np.zeros((n, 2)),
+                           np.zeros(n), record_view(np.zeros(len(TRIAL_TALLY), np.int64),
+                                                    TRIAL_TALLY))
 
-    def _loop(self, record):
-        if record not in self.loops:
-            self.loops[record] = loop_for(self.scene, record, self.integrator.diagnose)
-        return self.loops[record]
+    def _loop_module(self, record):
+        return loop_for(self.scene, record, self.integrator.diagnose)
+
+    def _run(self, loop, remaining, log):
+        return loop.run(remaining, self.components, self.bodies, self.start, self.trial,
+                        self.geo, self.clock, self.counts, self.cell_list, log)
+
+    def _log_capacity(self):
+        return max(self.integrator.log_capacity, len(self.bodies.pos) + 2)
+
+    def _log_offset(self, done):
+        return done  # log times are from the start of each call of the loop
+
+    def _done(self, done):
+        return done + self.clock[0]["t"]
 
     def overlapping_pairs(self, tol=None):
-        """Sorted (i, j) pairs overlapping now by more than tol (default 1e-9 x range)."""
-        tol = self.geo[R.G_TOL] if tol is None else float(tol)
-        pi, pj, _ = self._loop(False).overlapping(self.sp, self.bp, self.pos, self.ang,
-                                                  self.geo, self.fs[R.F_OFFSET],
-                                                  self.head, self.nxt, tol)
+        """Sorted (i, j) pairs overlapping now by more than tol (default
+        ``geo.overlap_tol``)."""
+        tol = self.geo.overlap_tol if tol is None else float(tol)
+        pi, pj, _ = self._loop(False).overlapping(self.components, self.bodies.pos,
+                                                  self.bodies.ang, self.geo,
+                                                  self.clock[0]["shear_offset"],
+                                                  self.cell_list, tol)
         return sorted({(int(i), int(j)) for i, j in zip(pi, pj)})
 
     @property
     def dt(self):
         """The current (adaptive) step."""
-        return float(self.fs[R.F_DT])
+        return float(self.clock[0]["step"])
 
     @property
     def max_overlap(self):
         """Deepest overlap (length) left at the end of an accepted step."""
-        return float(self.fs[R.F_MAXOV])
+        return float(self.clock[0]["deepest_overlap"])
 
     @property
     def counters(self):
         """Counts since the engine was built (see the module docstring)."""
-        ic = self.ic
-        return {"collisions": int(ic[R.I_COLL]), "steps": int(ic[R.I_STEPS]),
-                "attempts": int(ic[R.I_ATTEMPTS]), "halvings": int(ic[R.I_HALVINGS]),
-                "dropped": int(ic[R.I_DROPPED]),
-                "missed": int(ic[R.I_MISSED]) if self.integrator.diagnose else -1,
-                "overlap_steps": int(ic[R.I_OVSTEPS]),
-                "overlap_pairs": int(ic[R.I_OVPAIRS]),
-                "at_smallest_step": int(ic[R.I_LIMIT]),
-                "no_root": int(ic[R.I_NOROOT]), "grazing": int(ic[R.I_GRAZE]),
-                "max_overlap": self.max_overlap,
-                "audit_clipped": int(self.fs[R.F_SKIN_CUT])}
-
-    def advance(self, duration, record=True):
-        """Advance by ``duration`` exactly; returns a CollisionLog (None if not record)."""
-        duration = float(duration)
-        if not math.isfinite(duration) or duration < 0.0:
-            raise ParameterError(f"duration must be finite and >= 0, got {duration!r}")
-        loop = self._loop(record)
-        cap = max(self.integrator.log_capacity, len(self.pos) + 2) if record else 0
-        buf = (np.zeros(cap), np.zeros(cap, np.int64), np.zeros(cap, np.int64),
-               np.zeros((cap, 2)), np.zeros((cap, 2)), np.zeros((cap, 2)), np.zeros(cap))
-        pieces = []
-        e0 = self.fs[R.F_ELOST]
-        start = self.time
-        done = 0.0
-        while True:
-            self.ic[R.I_LOG] = 0
-            remaining = duration - done
-            status = loop.run(remaining, self.sp, self.rp, self.bp, self.pos, self.vel,
-                              self.ang, self.angv, self.pos0, self.vel0, self.ang0,
-                              self.angv0, self.lastc, self.tcol, self.partner, self.dv,
-                              self.dw, self.geo, self.fs, self.ic, self.head, self.nxt,
-                              *buf)
-            if record:
-                k = int(self.ic[R.I_LOG])
-                piece = CollisionLog(*(a[:k].copy() for a in buf))
-                piece.time += start + done
-                pieces.append(piece)
-            if status == 0:
-                break
-            done += self.fs[R.F_T]
-        self.time = start + duration
-        self.energy_lost += self.fs[R.F_ELOST] - e0
-        return CollisionLog.concatenate(pieces) if record else None
+        c = self.counts[0]
+        names = ("collisions", "steps", "attempts", "halvings", "dropped", "missed",
+                 "overlap_steps", "overlap_pairs", "at_smallest_step", "no_root",
+                 "grazing")
+        out = {name: int(c[name]) for name in names}
+        if not self.integrator.diagnose:
+            out["missed"] = -1
+        out["max_overlap"] = self.max_overlap
+        out["audit_clipped"] = int(self.clock[0]["clipped_audits"])
+        return out
 
     @classmethod
     def restore(cls, integrator, scene, checkpoint):
         """An engine continuing bit for bit from ``checkpoint()`` output."""
-        engine = cls._from_arrays(integrator, scene, checkpoint)
-        if engine.geo[R.G_RANGE] != 2.0 * scene.shape.bounding_radius or \
-                engine.geo[R.G_GAMMA] != scene.boundary.shear_rate:
-            raise ParameterError("the checkpoint was written for another scene (its "
-                                 "range or shear rate does not match this scene)")
-        engine._setup(scene)
+        engine = cls._from_arrays(integrator, scene, checkpoint, {"bodies": SteppedBodies})
+        engine._work_arrays()
         return engine

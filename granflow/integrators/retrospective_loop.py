@@ -7,7 +7,7 @@ shape_gap, rule_impulse, boundary_image) and compile-time flags (SHEARED, ROTATI
 DISSIPATIVE, RECORD, DIAGNOSE). Left as it is, it is the disk / periodic / elastic /
 logging / diagnosing variant.
 
-Method (Rebertus & Sando 1977; Allen, Frenkel & Talbot 1989; the paper's section 2).
+Method (Rebertus & Sando 1977; Allen, Frenkel & Talbot 1989; docs/engine.md).
 One attempt at a step of length h from the step start (arrays ``*0``):
 
 1. free flight of every body by h (positions wrapped into the box with the boundary's
@@ -34,6 +34,12 @@ One attempt at a step of length h from the step start (arrays ``*0``):
    flights between at most one collision per body) came within range is searched for a
    contact inside the step with ``time_to_contact``; one found in a pair not
    overlapping at the end is a missed collision (it passed through or grazed).
+
+The loop's state comes in the named groups of ``loop_state.py`` (``components``,
+``bodies``, ``start`` (the step start), ``trial`` (the current attempt's collisions and
+tallies), ``geo``, the ``clock`` and ``counts`` records, ``cell_list``, ``log``), with
+the event loop's ``Geometry``; collisions are executed by
+``collision.execute_collision``, as in the event loop.
 
 Times inside ``run`` are relative to the start of the call; the shear offset is kept in
 [0, lx) and re-based every step. Return status of ``run``: 0 reached t_stop, 1 the
@@ -64,59 +70,26 @@ DIAGNOSE = True
 
 INF = math.inf
 
-# geo = [lx, ly, range, shear_rate, overlap tolerance (length)]
-G_LX = 0
-G_LY = 1
-G_RANGE = 2
-G_GAMMA = 3
-G_TOL = 4
-
-# indices into the float scalars array ``fs``
-F_T = 0          # time reached in the current call
-F_OFFSET = 1     # shear offset at the current time, in [0, lx)
-F_DT = 2         # current step (adaptive)
-F_DT_USER = 3    # the user's step
-F_DT_MIN = 4     # smallest step (dt / 2^max_halvings)
-F_ELOST = 5      # energy lost in collisions (cumulative)
-F_MAXOV = 6      # deepest overlap left at the end of an accepted step (length)
-F_SKIN_CUT = 7   # audit steps whose skin had to be clipped to the box (count, float)
-
-# indices into the integer counters array ``ic``
-I_COLL = 0        # collisions with an impulse
-I_STEPS = 1       # accepted steps
-I_ATTEMPTS = 2    # attempted steps (accepted + abandoned)
-I_HALVINGS = 3    # steps abandoned and halved
-I_DROPPED = 4     # secondary collisions dropped in accepted steps
-I_MISSED = 5      # collisions missed inside accepted steps (DIAGNOSE)
-I_OVSTEPS = 6     # accepted steps that left an overlap
-I_OVPAIRS = 7     # overlapping pairs left at the end of accepted steps (sum)
-I_NOROOT = 8      # overlapping pairs with no contact found inside their step (accepted)
-I_GRAZE = 9       # executed contacts found not approaching (no impulse)
-I_LOG = 10        # entries in the collision log
-I_LIMIT = 11      # steps accepted at the smallest step with an overlap left
-I_ADAPTIVE = 12   # 1 if adaptive
-I_STREAK = 13     # accepted steps in a row without an overlap at the current step
-I_GROW_AFTER = 14  # the step doubles after this many accepted steps in a row
-NCOUNT = 15
-
 
 @nb.njit(cache=True)
-def wrap_body(i, pos, vel, geo, bp, offset):
+def wrap_body(i, bodies, geo, boundary, offset):
     """Bring body i into [0, lx) x [0, ly) through the boundary's images at the current
     shear offset: the image row ky = floor(y / ly) sits at (x + ky offset, y + ky ly)
     and moves with v_x + ky shear_rate ly, so the body becomes the image -ky of itself."""
-    lx = geo[G_LX]
-    ly = geo[G_LY]
+    pos = bodies.pos
+    vel = bodies.vel
+    lx = geo.lx
+    ly = geo.ly
     y = pos[i, 1]
     if y >= ly or y < 0.0:
         ky = math.floor(y / ly)
-        sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
+        sx, sy, svx = boundary_image(boundary, lx, ly, offset, ky)
         pos[i, 0] -= sx
         y -= sy
         vel[i, 0] -= svx
         if y >= ly:
             y -= ly
-            sx, sy, svx = boundary_image(bp, lx, ly, offset, 1)
+            sx, sy, svx = boundary_image(boundary, lx, ly, offset, 1)
             pos[i, 0] -= sx
             vel[i, 0] -= svx
         if y < 0.0:
@@ -133,15 +106,17 @@ def wrap_body(i, pos, vel, geo, bp, offset):
 
 
 @nb.njit(cache=True)
-def neighbour_pairs(bp, pos, geo, offset, reach, head, nxt):
+def neighbour_pairs(boundary, pos, geo, offset, reach, cell_list):
     """Every pair (i < j, through its one image within reach) with centre distance
     below ``reach``: arrays (i, j, ky, rx, ry, svx), r = r_i - r_j - image shift.
 
     Cells of width and height >= reach; positions must lie in the box, and each side
     must be at least 2 reach so that a pair has at most one image within reach.
     """
-    lx = geo[G_LX]
-    ly = geo[G_LY]
+    head = cell_list.head
+    nxt = cell_list.next
+    lx = geo.lx
+    ly = geo.ly
     n = pos.shape[0]
     nx = max(1, int(lx / (reach * (1.0 + 1e-9))))
     ny = max(1, int(ly / (reach * (1.0 + 1e-9))))
@@ -182,7 +157,7 @@ def neighbour_pairs(bp, pos, geo, offset, reach, head, nxt):
         yi = pos[i, 1]
         for db in range(-1, 2):
             bb, ky = neighbour_band(b, db, ny)
-            sx, sy, svx = boundary_image(bp, lx, ly, offset, ky)
+            sx, sy, svx = boundary_image(boundary, lx, ly, offset, ky)
             xc = xi - sx
             c_lo = int(math.floor((xc - reach) / w))
             c_hi = int(math.floor((xc + reach) / w))
@@ -224,10 +199,11 @@ def neighbour_pairs(bp, pos, geo, offset, reach, head, nxt):
 
 
 @nb.njit(cache=True)
-def overlapping(sp, bp, pos, ang, geo, offset, head, nxt, tol):
+def overlapping(components, pos, ang, geo, offset, cell_list, tol):
     """(i, j, gap) arrays of the pairs whose gap is below -tol now (any image)."""
-    pi, pj, pk, prx, pry, psv = neighbour_pairs(bp, pos, geo, offset, geo[G_RANGE],
-                                                head, nxt)
+    sp = components.shape
+    pi, pj, pk, prx, pry, psv = neighbour_pairs(components.boundary, pos, geo, offset,
+                                                geo.contact_range, cell_list)
     keep = np.zeros(len(pi), np.bool_)
     gaps = np.empty(len(pi))
     for p in range(len(pi)):
@@ -238,44 +214,51 @@ def overlapping(sp, bp, pos, ang, geo, offset, head, nxt, tol):
 
 
 @nb.njit(cache=True)
-def start_gap(i, j, sp, bp, pos0, ang0, geo, offset0):
-    """Gap of bodies i and j at the step start (positions pos0 in the box, shear offset
-    offset0), through the image row ky in {-1, 0, 1} that brings them closest."""
-    lx = geo[G_LX]
-    ly = geo[G_LY]
+def start_gap(i, j, components, start, geo, offset0):
+    """Gap of bodies i and j at the step start (positions start.pos in the box, shear
+    offset offset0), through the image row ky in {-1, 0, 1} that brings them closest."""
+    pos0 = start.pos
+    lx = geo.lx
+    ly = geo.ly
     best = INF
     bx = 0.0
     by = 0.0
     for ky in range(-1, 2):
-        sx, sy, svx = boundary_image(bp, lx, ly, offset0, ky)
+        sx, sy, svx = boundary_image(components.boundary, lx, ly, offset0, ky)
         rx = nearest_image(pos0[i, 0] - pos0[j, 0] - sx, lx)
         ry = pos0[i, 1] - pos0[j, 1] - sy
         if rx * rx + ry * ry < best:
             best = rx * rx + ry * ry
             bx = rx
             by = ry
-    return shape_gap(sp, sp, bx, by, ang0[i], ang0[j])
+    sp = components.shape
+    return shape_gap(sp, sp, bx, by, start.ang[i], start.ang[j])
 
 
 @nb.njit(cache=True, inline="always")
-def body_at(i, t, h, pos, vel, ang, angv, tcol, dv, dw):
+def body_at(i, t, h, bodies, trial):
     """Position, velocity, angle and spin of body i at time t of the step [0, h], from
-    its state at the step end (in the end frame) and its one collision (at tcol, with
-    velocity jump dv and spin jump dw)."""
+    its state at the step end (in the end frame) and its one collision (at
+    trial.collision_time[i], with velocity jump trial.dv[i] and spin jump
+    trial.dw[i])."""
+    pos = bodies.pos
+    vel = bodies.vel
+    ang = bodies.ang
+    angv = bodies.angv
     x = pos[i, 0] - vel[i, 0] * (h - t)
     y = pos[i, 1] - vel[i, 1] * (h - t)
     th = ang[i] - angv[i] * (h - t)
     vx = vel[i, 0]
     vy = vel[i, 1]
     w = angv[i]
-    tc = tcol[i]
+    tc = trial.collision_time[i]
     if tc <= h and t < tc:
         xc = pos[i, 0] - vel[i, 0] * (h - tc)
         yc = pos[i, 1] - vel[i, 1] * (h - tc)
         thc = ang[i] - angv[i] * (h - tc)
-        vx -= dv[i, 0]
-        vy -= dv[i, 1]
-        w -= dw[i]
+        vx -= trial.dv[i, 0]
+        vy -= trial.dv[i, 1]
+        w -= trial.dw[i]
         x = xc - vx * (tc - t)
         y = yc - vy * (tc - t)
         th = thc - w * (tc - t)
@@ -286,8 +269,8 @@ def body_at(i, t, h, pos, vel, ang, angv, tcol, dv, dw):
 def peculiar_speed(pos, vel, geo):
     """Largest |v - u(y)| over the bodies (u the mean shear flow)."""
     vmax = 0.0
-    g = geo[G_GAMMA]
-    half = 0.5 * geo[G_LY]
+    g = geo.shear_rate
+    half = 0.5 * geo.ly
     for i in range(pos.shape[0]):
         vx = vel[i, 0]
         if SHEARED:
@@ -299,25 +282,30 @@ def peculiar_speed(pos, vel, geo):
 
 
 @nb.njit(cache=True)
-def audit(h, sp, bp, pos, vel, ang, angv, pos0, vel0, geo, fs, offset, head, nxt, tcol,
-          partner, dv, dw):
+def audit(h, components, bodies, start, trial, geo, clock, offset, cell_list):
     """Collisions missed inside the accepted step [0, h] (see the module docstring)."""
-    rng = geo[G_RANGE]
-    g = abs(geo[G_GAMMA]) if SHEARED else 0.0
-    vp = max(peculiar_speed(pos, vel, geo), peculiar_speed(pos0, vel0, geo))
+    sp = components.shape
+    pos = bodies.pos
+    ang = bodies.ang
+    tcol = trial.collision_time
+    partner = trial.partner
+    rng = geo.contact_range
+    g = abs(geo.shear_rate) if SHEARED else 0.0
+    vp = max(peculiar_speed(pos, bodies.vel, geo), peculiar_speed(start.pos, start.vel,
+                                                                  geo))
     # relative displacement in the step of two bodies within reach = rng + skin
     denom = 1.0 - g * h
-    skin_max = 0.5 * min(geo[G_LX], geo[G_LY]) - rng
+    skin_max = 0.5 * min(geo.lx, geo.ly) - rng
     if denom > 0.0:
         skin = (2.0 * vp + g * rng) * h / denom * (1.0 + 1e-9) + 1e-12 * rng
     else:
         skin = INF
     if skin > skin_max:
         skin = skin_max
-        fs[F_SKIN_CUT] += 1.0
-    pi, pj, pk, prx, pry, psv = neighbour_pairs(bp, pos, geo, offset, rng + skin, head,
-                                                nxt)
-    tol = geo[G_TOL]
+        clock[0].clipped_audits += 1.0
+    pi, pj, pk, prx, pry, psv = neighbour_pairs(components.boundary, pos, geo, offset,
+                                                rng + skin, cell_list)
+    tol = geo.overlap_tol
     missed = 0
     for p in range(len(pi)):
         i = pi[p]
@@ -337,8 +325,8 @@ def audit(h, sp, bp, pos, vel, ang, angv, pos0, vel0, geo, fs, offset, head, nxt
                 continue
             if together and b <= k1:
                 continue  # the executed collision ends this segment
-            xi, yi, thi, vxi, vyi, wi = body_at(i, a, h, pos, vel, ang, angv, tcol, dv, dw)
-            xj, yj, thj, vxj, vyj, wj = body_at(j, a, h, pos, vel, ang, angv, tcol, dv, dw)
+            xi, yi, thi, vxi, vyi, wi = body_at(i, a, h, bodies, trial)
+            xj, yj, thj, vxj, vyj, wj = body_at(j, a, h, bodies, trial)
             # the pair's separation at a: its end value moved back along each body's path
             rx = prx[p] - (pos[i, 0] - xi) + (pos[j, 0] - xj) + psv[p] * (h - a)
             ry = pry[p] - (pos[i, 1] - yi) + (pos[j, 1] - yj)
@@ -370,26 +358,44 @@ def audit(h, sp, bp, pos, vel, ang, angv, pos0, vel0, geo, fs, offset, head, nxt
 
 
 @nb.njit(cache=True)
-def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, lastc,
-            tcol, partner, dv, dw, geo, fs, local, head, nxt, log_t, log_i, log_j, log_p,
-            log_r, log_c, log_e, log_k0):
-    """One attempt at the step [t0, t0 + h] from the step-start arrays ``*0``.
+def attempt(h, t0, components, bodies, start, trial, geo, clock, cell_list, log, log_k0):
+    """One attempt at the step [t0, t0 + h] from the step start ``start``.
 
-    Leaves the end state in pos, vel, ang, angv and the attempt's counts in ``local``
-    (collisions, dropped, no-root, grazing, log entries, overlapping pairs left that a
-    shorter step could remove, all overlapping pairs left);
-    returns (deepest overlap left, energy lost).
+    Leaves the end state in ``bodies``, each body's collision in ``trial`` and the
+    attempt's tallies in ``trial.tally`` (collisions, dropped, no_root, grazing, logged,
+    removable_overlaps: overlapping pairs left that a shorter step could remove,
+    overlaps: all overlapping pairs left); returns (deepest overlap left, energy lost).
     """
+    sp = components.shape
+    pos = bodies.pos
+    vel = bodies.vel
+    ang = bodies.ang
+    angv = bodies.angv
+    last_collision = bodies.last_collision
+    pos0 = start.pos
+    vel0 = start.vel
+    ang0 = start.ang
+    angv0 = start.angv
+    tcol = trial.collision_time
+    partner = trial.partner
+    dv = trial.dv
+    dw = trial.dw
     n = pos.shape[0]
-    lx = geo[G_LX]
-    ly = geo[G_LY]
-    tol = geo[G_TOL]
-    offset = fs[F_OFFSET]
+    lx = geo.lx
+    ly = geo.ly
+    tol = geo.overlap_tol
+    offset = clock[0].shear_offset
     if SHEARED:
-        offset += geo[G_GAMMA] * ly * h
+        offset += geo.shear_rate * ly * h
         offset -= lx * math.floor(offset / lx)
-    for q in range(len(local)):
-        local[q] = 0
+    local = trial.tally[0]
+    local.collisions = 0
+    local.dropped = 0
+    local.no_root = 0
+    local.grazing = 0
+    local.logged = 0
+    local.removable_overlaps = 0
+    local.overlaps = 0
     # 1. free flight
     for i in range(n):
         pos[i, 0] = pos0[i, 0] + vel0[i, 0] * h
@@ -400,15 +406,15 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
         angv[i] = angv0[i]
         if ROTATING:
             ang[i] = ang0[i] + angv0[i] * h
-        wrap_body(i, pos, vel, geo, bp, offset)
+        wrap_body(i, bodies, geo, components.boundary, offset)
         tcol[i] = INF
         partner[i] = -1
         dv[i, 0] = 0.0
         dv[i, 1] = 0.0
         dw[i] = 0.0
     # 2. overlapping pairs and their contact times
-    pi, pj, pk, prx, pry, psv = neighbour_pairs(bp, pos, geo, offset, geo[G_RANGE], head,
-                                                nxt)
+    pi, pj, pk, prx, pry, psv = neighbour_pairs(components.boundary, pos, geo, offset,
+                                                geo.contact_range, cell_list)
     m = len(pi)
     ct = np.empty(m)
     cidx = np.empty(m, np.int64)
@@ -428,7 +434,7 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
                 cidx[nc] = p
                 nc += 1
             else:
-                local[2] += 1
+                local.no_root += 1
     # 3. first collision of each body, in time order
     order = np.argsort(ct[:nc], kind="mergesort")
     elost_total = 0.0
@@ -438,7 +444,7 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
         i = pi[p]
         j = pj[p]
         if tcol[i] <= h or tcol[j] <= h:
-            local[1] += 1
+            local.dropped += 1
             continue
         svx = psv[p]
         vx = vel[i, 0] - vel[j, 0] - svx
@@ -455,15 +461,15 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
             thi = ang0[i] + wi * tc
             thj = ang0[j] + wj * tc
         t_abs = t0 + tc
-        hit = execute_collision(shape_contact, rule_impulse, ROTATING, DISSIPATIVE, sp, rp,
-                                rx, ry, vx, vy, thi, wi, thj, wj, t_abs - lastc[i],
-                                t_abs - lastc[j])
+        hit = execute_collision(shape_contact, rule_impulse, ROTATING, DISSIPATIVE, sp,
+                                components.rule, rx, ry, vx, vy, thi, wi, thj, wj,
+                                t_abs - last_collision[i], t_abs - last_collision[j])
         tcol[i] = tc
         tcol[j] = tc
         partner[i] = j
         partner[j] = i
         if not hit.approaching:
-            local[3] += 1
+            local.grazing += 1
             continue
         rest = h - tc
         dv[i, 0] = hit.dvx
@@ -482,117 +488,120 @@ def attempt(h, t0, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, las
             angv[j] += dw[j]
             ang[i] += dw[i] * rest
             ang[j] += dw[j] * rest
-        wrap_body(i, pos, vel, geo, bp, offset)
-        wrap_body(j, pos, vel, geo, bp, offset)
+        wrap_body(i, bodies, geo, components.boundary, offset)
+        wrap_body(j, bodies, geo, components.boundary, offset)
         if DISSIPATIVE:
             elost_total += hit.energy_lost
-        local[0] += 1
+        local.collisions += 1
         if RECORD:
-            log_collision(log_k0 + local[4], t_abs, i, j, hit.px, hit.py, rx, ry, hit.cax,
-                          hit.cay, hit.energy_lost, log_t, log_i, log_j, log_p, log_r,
-                          log_c, log_e)
-            local[4] += 1
-    # 4. overlaps left: all of them (local[6]), and those a shorter step can remove
-    # (local[5]): the pairs that end the step deeper (by more than tol) than they
-    # started it. A pair that already overlapped at the step start (an accepted step
-    # left it so, or a resting contact sits at the tolerance) and is no deeper now is
-    # inherited: halving cannot remove it.
+            log_collision(log, log_k0 + local.logged, t_abs, i, j, hit, rx, ry)
+            local.logged += 1
+    # 4. overlaps left: all of them (local.overlaps), and those a shorter step can
+    # remove (local.removable_overlaps): the pairs that end the step deeper (by more
+    # than tol) than they started it. A pair that already overlapped at the step start
+    # (an accepted step left it so, or a resting contact sits at the tolerance) and is
+    # no deeper now is inherited: halving cannot remove it.
     deepest = 0.0
-    if nc > 0 or local[2] > 0:
-        ov_i, ov_j, ov_g = overlapping(sp, bp, pos, ang, geo, offset, head, nxt, tol)
-        local[6] = len(ov_i)
+    if nc > 0 or local.no_root > 0:
+        ov_i, ov_j, ov_g = overlapping(components, pos, ang, geo, offset, cell_list, tol)
+        local.overlaps = len(ov_i)
         for q in range(len(ov_i)):
             if -ov_g[q] > deepest:
                 deepest = -ov_g[q]
-            g0 = start_gap(ov_i[q], ov_j[q], sp, bp, pos0, ang0, geo, fs[F_OFFSET])
+            g0 = start_gap(ov_i[q], ov_j[q], components, start, geo,
+                           clock[0].shear_offset)
             if ov_g[q] < g0 - tol:
-                local[5] += 1
+                local.removable_overlaps += 1
     return deepest, elost_total
 
 
 @nb.njit(cache=True)
-def run(t_stop, sp, rp, bp, pos, vel, ang, angv, pos0, vel0, ang0, angv0, lastc, tcol,
-        partner, dv, dw, geo, fs, ic, head, nxt, log_t, log_i, log_j, log_p, log_r,
-        log_c, log_e):
+def run(t_stop, components, bodies, start, trial, geo, clock, counts, cell_list, log):
     """Accepted steps until t_stop (times relative to the call's start, re-based at
     its end), or until the log has no room for another step (status 1)."""
+    pos = bodies.pos
+    vel = bodies.vel
+    ang = bodies.ang
+    angv = bodies.angv
+    last_collision = bodies.last_collision
     n = pos.shape[0]
-    log_cap = len(log_t)
-    local = np.zeros(7, np.int64)
-    adaptive = ic[I_ADAPTIVE] != 0
+    log_cap = len(log.time)
+    now = clock[0]
+    tally = counts[0]
+    local = trial.tally[0]
+    adaptive = tally.adaptive != 0
     t = 0.0
     while t < t_stop:
-        if RECORD and log_cap - ic[I_LOG] < n // 2 + 1:
-            fs[F_T] = t
+        if RECORD and log_cap - tally.logged < n // 2 + 1:
+            now.t = t
             for i in range(n):
-                lastc[i] -= t
+                last_collision[i] -= t
             return 1
-        dt = fs[F_DT]
+        dt = now.step
         h = dt
         last = False
         if t + h * (1.0 + 1e-9) >= t_stop:  # no sliver of a step left by rounding
             h = t_stop - t
             last = True
         for i in range(n):
-            pos0[i, 0] = pos[i, 0]
-            pos0[i, 1] = pos[i, 1]
-            vel0[i, 0] = vel[i, 0]
-            vel0[i, 1] = vel[i, 1]
-            ang0[i] = ang[i]
-            angv0[i] = angv[i]
+            start.pos[i, 0] = pos[i, 0]
+            start.pos[i, 1] = pos[i, 1]
+            start.vel[i, 0] = vel[i, 0]
+            start.vel[i, 1] = vel[i, 1]
+            start.ang[i] = ang[i]
+            start.angv[i] = angv[i]
         while True:
-            ic[I_ATTEMPTS] += 1
-            deepest, elost = attempt(h, t, sp, rp, bp, pos, vel, ang, angv, pos0, vel0,
-                                     ang0, angv0, lastc, tcol, partner, dv, dw, geo, fs,
-                                     local, head, nxt, log_t, log_i, log_j, log_p, log_r,
-                                     log_c, log_e, ic[I_LOG])
-            if local[5] == 0 or not adaptive or 0.5 * h < fs[F_DT_MIN]:
+            tally.attempts += 1
+            deepest, elost = attempt(h, t, components, bodies, start, trial, geo, clock,
+                                     cell_list, log, tally.logged)
+            if (local.removable_overlaps == 0 or not adaptive
+                    or 0.5 * h < now.smallest_step):
                 break
-            ic[I_HALVINGS] += 1
-            ic[I_STREAK] = 0
+            tally.halvings += 1
+            tally.streak = 0
             h *= 0.5
             last = False
-            fs[F_DT] = h
+            now.step = h
         # accept
-        offset = fs[F_OFFSET]
+        offset = now.shear_offset
         if SHEARED:
-            offset += geo[G_GAMMA] * geo[G_LY] * h
-            offset -= geo[G_LX] * math.floor(offset / geo[G_LX])
-            if offset >= geo[G_LX]:
-                offset -= geo[G_LX]
+            offset += geo.shear_rate * geo.ly * h
+            offset -= geo.lx * math.floor(offset / geo.lx)
+            if offset >= geo.lx:
+                offset -= geo.lx
         if DIAGNOSE:
-            ic[I_MISSED] += audit(h, sp, bp, pos, vel, ang, angv, pos0, vel0, geo, fs,
-                                  offset, head, nxt, tcol, partner, dv, dw)
-        fs[F_OFFSET] = offset
-        ic[I_STEPS] += 1
-        ic[I_COLL] += local[0]
-        ic[I_DROPPED] += local[1]
-        ic[I_NOROOT] += local[2]
-        ic[I_GRAZE] += local[3]
-        ic[I_LOG] += local[4]
-        if local[6] > 0:
-            ic[I_OVSTEPS] += 1
-            ic[I_OVPAIRS] += local[6]
-        if local[5] > 0 and adaptive:
-            ic[I_LIMIT] += 1
-        if deepest > fs[F_MAXOV]:
-            fs[F_MAXOV] = deepest
+            tally.missed += audit(h, components, bodies, start, trial, geo, clock, offset,
+                                  cell_list)
+        now.shear_offset = offset
+        tally.steps += 1
+        tally.collisions += local.collisions
+        tally.dropped += local.dropped
+        tally.no_root += local.no_root
+        tally.grazing += local.grazing
+        tally.logged += local.logged
+        if local.overlaps > 0:
+            tally.overlap_steps += 1
+            tally.overlap_pairs += local.overlaps
+        if local.removable_overlaps > 0 and adaptive:
+            tally.at_smallest_step += 1
+        if deepest > now.deepest_overlap:
+            now.deepest_overlap = deepest
         if DISSIPATIVE:
-            fs[F_ELOST] += elost
+            now.energy_lost += elost
         for i in range(n):
-            if tcol[i] <= h:
-                lastc[i] = t + tcol[i]
+            if trial.collision_time[i] <= h:
+                last_collision[i] = t + trial.collision_time[i]
         if last:
             t = t_stop
         else:
             t += h
-            if adaptive and local[5] == 0 and fs[F_DT] < fs[F_DT_USER]:
-                ic[I_STREAK] += 1
-                if ic[I_STREAK] >= ic[I_GROW_AFTER]:
-                    ic[I_STREAK] = 0
-                    grown = 2.0 * fs[F_DT]
-                    fs[F_DT] = grown if grown < fs[F_DT_USER] else fs[F_DT_USER]
-    fs[F_T] = t
+            if adaptive and local.removable_overlaps == 0 and now.step < now.user_step:
+                tally.streak += 1
+                if tally.streak >= tally.grow_after:
+                    tally.streak = 0
+                    grown = 2.0 * now.step
+                    now.step = grown if grown < now.user_step else now.user_step
+    now.t = t
     for i in range(n):
-        lastc[i] -= t
+        last_collision[i] -= t
     return 0

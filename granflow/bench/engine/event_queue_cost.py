@@ -1,6 +1,6 @@
 """Cost of the event calendar: granflow's 4-ary tournament tree against the binary one
 it replaced (separate key and winner arrays, left child wins ties, one sibling read
-per level; granflow before commit "4-ary event queue").
+per level).
 
     python -m granflow.bench.engine.event_queue_cost [--reps 1000000]
 

@@ -1,9 +1,10 @@
 """CPU time per collision with the engine's per-body records against separate
 contiguous arrays: the bodies' kinematics in one 64-byte record each
-(``granflow.integrators.body_records``; arrays pos, vel, tloc, ang, angv), or with
+(``granflow.integrators.body_records``; bodies.pos, vel, ang, angv, clock), or with
 ``event`` the layout of large systems (from ``PREFETCH_MIN_BODIES`` bodies): the
 event entries in one 128-byte record each (``granflow.integrators.event_records``;
-arrays ev_t, ev_j, ..., burst) and the collision counters cnt in the body records.
+calendar.pair_time, ..., bodies.streak) and the collision counters
+bodies.collisions in the body records.
 
     python -m granflow.bench.engine.records_cost [N] [disk|dumbbell] [body|event]
 
@@ -24,17 +25,33 @@ from granflow.bench.speed import cpu_us_per_collision
 from granflow.integrators.body_records import body_records
 from granflow.integrators.event_records import EVENT_FIELDS, event_records
 
-BODY_FIELDS = ("pos", "vel", "ang", "angv", "tloc")
+BODY_FIELDS = ("pos", "vel", "ang", "angv", "clock")
+GROUPS = ("bodies", "cells", "calendar")
+
+
+def fields_of(engine):
+    """field -> array of the engine's bodies, cells and calendar."""
+    return {f: v for g in GROUPS for f, v in getattr(engine, g)._asdict().items()}
 
 
 def records_of(engine, which):
     """field -> view of new records holding the engine's current values."""
-    kinematics = [getattr(engine, k) for k in BODY_FIELDS]
+    now = fields_of(engine)
+    kinematics = [now[k] for k in BODY_FIELDS]
     if which == "body":
         return dict(zip(BODY_FIELDS, body_records(*kinematics)))
-    views = event_records(len(engine.tloc), **{k: getattr(engine, k) for k in EVENT_FIELDS})
-    views.update(zip(BODY_FIELDS + ("cnt",), body_records(*kinematics, engine.cnt)))
+    views = event_records(len(now["clock"]), **{k: now[k] for k in EVENT_FIELDS})
+    views.update(zip(BODY_FIELDS + ("collisions",),
+                     body_records(*kinematics, now["collisions"])))
     return views
+
+
+def use_arrays(engine, arrays):
+    """Put ``arrays`` (field -> array) in the engine's groups."""
+    for g in GROUPS:
+        group = getattr(engine, g)
+        setattr(engine, g, group._replace(**{f: arrays[f] for f in group._fields
+                                             if f in arrays}))
 
 
 def main(n=10_000, case="disk", which="body"):
@@ -46,15 +63,15 @@ def main(n=10_000, case="disk", which="body"):
     sim = gf.Simulation(scene, gf.initial_state(scene, n, 0.5, seed=1))
     engine = sim.engine
     sim.advance(0.5 if n >= 100_000 else 2.0, record=False)
-    fields = BODY_FIELDS if which == "body" else EVENT_FIELDS + ("cnt",)
+    fields = BODY_FIELDS if which == "body" else EVENT_FIELDS + BODY_FIELDS + (
+        "collisions",)
 
     def as_records():
-        for name, view in records_of(engine, which).items():
-            setattr(engine, name, view)
+        use_arrays(engine, records_of(engine, which))
 
     def as_arrays():
-        for name in fields:
-            setattr(engine, name, np.ascontiguousarray(getattr(engine, name)))
+        now = fields_of(engine)
+        use_arrays(engine, {name: np.ascontiguousarray(now[name]) for name in fields})
 
     dt = 0.05 if n >= 1_000_000 else 2000.0 / n * (1.0 if case == "disk" else 0.5)
     layouts = {"separate arrays": as_arrays, f"{which} records": as_records}
