@@ -25,6 +25,7 @@ Units: D = m = 1, tau = 1 / shear rate, as everywhere in granflow.
 """
 
 import concurrent.futures
+from concurrent.futures.process import BrokenProcessPool
 import csv
 import importlib
 import itertools
@@ -57,6 +58,8 @@ RUN_ONLY_KEYS = tuple(k.name for k in config.RUN_KEYS
 #: file-name parts of the scene keys, in file-name order
 NAME_PARTS = (("area_fraction", "phi"), ("aspect", "ld"), ("restitution", "e"),
               ("n", "n"), ("shear_rate", "rate"))
+#: times a run lost with its pool's worker process is run again in a new pool
+POOL_RETRIES = 2
 #: statuses of a run in the index
 STATUSES = ("pending", "running", "done", "failed")
 
@@ -522,7 +525,7 @@ def run_task(task):
         if os.path.exists(path):
             try:
                 sim = resume(path)
-            except RunFileError as exc:
+            except GranflowError as exc:  # RunFileError, or a checkpoint that does not fit
                 moved = move_aside(path)
                 notes.append(f"{task['file']} cannot be continued ({exc}): moved aside "
                              f"to {os.path.basename(moved)}; its run starts again")
@@ -552,7 +555,8 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
     cost_done = 0.0
     finished, failed, collisions = done_before, 0, 0
     by_file = {t["file"]: t for t in todo}
-    tasks = [{k: t[k] for k in ("file", "path", "cfg", "observables")} for t in todo]
+    tasks = [{k: t[k] for k in ("file", "path", "cfg", "observables", "cost")}
+             for t in todo]
 
     def finished_one(result):
         nonlocal cost_done, finished, failed, collisions
@@ -582,7 +586,7 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
     if client is not None:
         _on_dask(client, tasks, finished_one)
     else:
-        _on_pool(workers, tasks, finished_one)
+        _on_pool(workers, tasks, finished_one, say)
 
 
 def _result(future, task, lost):
@@ -595,18 +599,33 @@ def _result(future, task, lost):
                 "error": f"{lost} ({type(exc).__name__}: {exc})", "collisions": 0}
 
 
-def _on_pool(workers, tasks, finished_one):
-    workers = min(workers or os.cpu_count() or 1, len(tasks))
-    # spawn: fresh interpreters (no fork of a process with threads, e.g. a dask client)
-    context = multiprocessing.get_context("spawn")
-    pool = concurrent.futures.ProcessPoolExecutor(workers, mp_context=context)
-    try:
-        futures = {pool.submit(run_task, t): t for t in tasks}   # FIFO: longest first
-        for future in concurrent.futures.as_completed(futures):
-            # an exception: the worker process died (killed, out of memory)
-            finished_one(_result(future, futures[future], "worker process lost"))
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+def _on_pool(workers, tasks, finished_one, say):
+    """Run ``tasks`` on local processes; the runs of a pool that broke (a worker process
+    killed, out of memory) go to a new pool, up to ``POOL_RETRIES`` times each, as dask
+    retries the tasks of a lost worker."""
+    tries = dict.fromkeys((t["file"] for t in tasks), 0)
+    while tasks:
+        lost = []
+        count = min(workers or os.cpu_count() or 1, len(tasks))
+        # spawn: fresh interpreters (no fork of a process with threads, e.g. a client)
+        pool = concurrent.futures.ProcessPoolExecutor(
+            count, mp_context=multiprocessing.get_context("spawn"))
+        try:
+            futures = {pool.submit(run_task, t): t for t in tasks}  # FIFO: longest first
+            for future in concurrent.futures.as_completed(futures):
+                task = futures[future]
+                if isinstance(future.exception(), BrokenProcessPool) \
+                        and tries[task["file"]] < POOL_RETRIES:
+                    tries[task["file"]] += 1
+                    lost.append(task)
+                else:
+                    finished_one(_result(future, task, "worker process lost"))
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+        if lost:
+            say(f"a worker process was lost (killed, or out of memory): running its "
+                f"{len(lost)} unfinished run(s) again in a new pool", force=True)
+        tasks = sorted(lost, key=lambda t: -t["cost"])
 
 
 def _on_dask(client, tasks, finished_one):

@@ -12,12 +12,14 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import textwrap
 import time
 import tomllib
 
+import attrs
 import numpy as np
 import pytest
 
@@ -47,6 +49,32 @@ class Exploding(Observable):
 
     def result(self, cut="auto"):
         return {}
+
+
+@gf.register
+@attrs.define(eq=False, slots=False)
+class Killer(Observable):
+    """Kills its worker process when its measurement starts, once: the first time
+    ``marker`` does not exist yet (it is made)."""
+
+    marker: str = ""
+    name = "killer"
+
+    def start(self, scene, state):
+        if not os.path.exists(self.marker):
+            open(self.marker, "w").close()
+            os.kill(os.getpid(), signal.SIGKILL)
+        super().start(scene, state)
+
+    def result(self, cut="auto"):
+        return {}
+
+
+def killing_once(scene):
+    """The paper's observables, plus one that kills the worker of the first run that
+    starts measuring (the marker file is in the current folder)."""
+    marker = os.path.abspath("killed-once")
+    return gf.observables.paper(scene) + [Killer(marker=marker)]
 
 
 def exploding_at_half(scene):
@@ -293,6 +321,19 @@ def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path, capfd):
     assert cli.main(["study", "summary", str(out), "--json"]) == 1
     rows = json.loads(capfd.readouterr().out)
     assert [r["scene"] for r in rows] == ["phi0.3-ld1-e0.9-n40"]
+
+
+def test_a_killed_worker_loses_nothing_but_time(done, tmp_path, monkeypatch, capfd):
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "killed"
+    results = small_study(observables=killing_once).run(out, workers=2)
+    assert (tmp_path / "killed-once").exists()
+    assert "a worker process was lost" in capfd.readouterr().err
+    assert not results.failed
+    # the killed run continued from its checkpoint: the same numbers as never killed
+    for mine, reference in zip(results.rows, done[1].rows):
+        for name in ("S", "T", "p", "nu"):
+            assert mine[name] == reference[name], (mine["scene"], name)
 
 
 # -- dask ------------------------------------------------------------------------------------
