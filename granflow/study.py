@@ -15,17 +15,17 @@ is read back, an interrupted one is continued from its checkpoint (``granflow.re
 bit for bit), an unreadable one is moved aside (``<name>.corrupt-<k>``) and its run
 started again, and failed runs are tried again.
 
-Runs start longest first, by the cost estimate ``estimated_cost``: n x (strain + fixed
-equilibration strain) x g(phi) / sqrt(1 - e^2), the collisions a run takes if the
-collision frequency per body and strain goes as the contact value of the pair
-correlation of hard disks, g(phi) = (1 - 7 phi / 16) / (1 - phi)^2 (Henderson), times
-sqrt(T) ~ 1 / (phi sqrt(1 - e^2)) over phi.
+Runs start longest first, by the cost estimate ``estimated_cost``: CPU seconds =
+``SAMPLE_S`` per sample (strain / sample_every samples) + ``COLLISION_S`` per collision,
+with n x (strain + equilibration strain) x ``COLLISIONS_PER_BODY`` x g(phi) /
+sqrt(1 - e^2) collisions: the collision frequency per body and strain goes as the
+contact value of the pair correlation of hard disks, g(phi) = (1 - 7 phi / 16) /
+(1 - phi)^2 (Henderson), times phi sqrt(T), and sqrt(T) as 1 / (phi sqrt(1 - e^2)).
 
 Units: D = m = 1, tau = 1 / shear rate, as everywhere in granflow.
 """
 
 import concurrent.futures
-from concurrent.futures.process import BrokenProcessPool
 import csv
 import importlib
 import itertools
@@ -38,8 +38,10 @@ import sys
 import time
 import tomllib
 from collections.abc import Mapping
+from concurrent.futures.process import BrokenProcessPool
 
 from . import config
+from .equilibration import EQUILIBRATE_MIN
 from .errors import GranflowError, ParameterError
 from .initial import initial_state
 from .io import RunFileError, atomic_path, load
@@ -83,20 +85,43 @@ def scene_name(cfg):
     return "-".join(parts)
 
 
+# The cost model of ``estimated_cost``, measured on sheared dumbbells L/D 1 (N 60 and
+# 216, area fraction 0.1-0.5, e 0.7-0.9, the paper's observables; granflow 0.1.0 on the
+# 2-core development machine): a sample took 1.8-2.3 ms whatever N, a collision 4.9-5.9
+# us (events included), and the collisions per body and strain were 0.67-0.97 (N 60)
+# and 0.74-1.33 (N 216) times g(phi) / sqrt(1 - e^2).
+SAMPLE_S = 2e-3              # CPU seconds per sample of the paper's observables
+COLLISION_S = 5e-6           # CPU seconds per collision
+COLLISIONS_PER_BODY = 0.8    # collisions per body and strain, over g(phi) / sqrt(1 - e^2)
+
+
 def _henderson(phi):
     """Contact value of the pair correlation of hard disks at area fraction ``phi``."""
     return (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
 
 
 def estimated_cost(cfg):
-    """Relative cost (collisions, up to a constant) of one run of the merged
-    configuration ``cfg``: n x (strain + fixed equilibration strain) x g(phi) /
-    sqrt(1 - e^2) with g the contact value of hard disks (module docstring); e = 1 and
-    runs without shear count as e^2 = 0.99."""
-    eq = cfg["equilibrate"] if cfg["equilibrate"] != "auto" else 0.0
+    """Estimated CPU seconds of one run of the merged configuration ``cfg`` (the model
+    of the module docstring; the most, if a target error may stop it sooner).
+
+    Parameters
+    ----------
+    cfg : dict
+        A merged configuration (``granflow.config.merged``).
+
+    Returns
+    -------
+    float
+        Seconds: ``SAMPLE_S`` x samples + ``COLLISION_S`` x collisions, with an
+        automatic equilibration counted as ``EQUILIBRATE_MIN`` strain, e = 1 and runs
+        without shear as e^2 = 0.99.
+    """
+    eq = EQUILIBRATE_MIN if cfg["equilibrate"] == "auto" else cfg["equilibrate"]
     e = cfg["restitution"] if cfg["shear_rate"] else 0.995
-    inelastic = math.sqrt(max(1.0 - e * e, 0.01))
-    return cfg["n"] * (cfg["strain"] + eq) * _henderson(cfg["area_fraction"]) / inelastic
+    per_strain = (COLLISIONS_PER_BODY * _henderson(cfg["area_fraction"])
+                  / math.sqrt(max(1.0 - e * e, 0.01)))
+    collisions = cfg["n"] * (cfg["strain"] + eq) * per_strain
+    return SAMPLE_S * cfg["strain"] / cfg["sample_every"] + COLLISION_S * collisions
 
 
 def _reference(observables):
@@ -422,8 +447,10 @@ class Study:
         _write_index(out, index)
         done_before = len(runs) - len(todo)
         if done_before:
-            say(f"{done_before} of {len(runs)} runs already done in {out}; running "
-                f"{len(todo)}")
+            say(f"{done_before} of {len(runs)} runs already done in {out}")
+        if todo:
+            say(f"running {len(todo)} runs (estimated {sum(t['cost'] for t in todo):.3g} "
+                f"CPU seconds of {'the cluster' if client is not None else 'the pool'})")
         if todo:
             _execute(todo, out, index, workers, client, say, len(runs), done_before)
         return load_study(out, files=[r["file"] for r in runs])

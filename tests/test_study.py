@@ -248,7 +248,8 @@ def test_a_second_run_skips_the_done_runs(done, tmp_path, capfd):
     before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")}
     again = small_study().run(out, workers=2)
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")} == before
-    assert "4 of 4 runs already done" in capfd.readouterr().err
+    err = capfd.readouterr().err
+    assert "4 of 4 runs already done" in err and "running" not in err
     assert again.rows == gf.load_study(out).rows
     assert [r["collisions"] for r in again.rows] == [r["collisions"] for r in done[1].rows]
 
