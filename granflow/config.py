@@ -293,7 +293,7 @@ def memory_needed(scene, n, area_fraction, strain, sample_every):
     engines cannot run (too few bodies for their size)."""
     side = math.sqrt(n * scene.shape.area / area_fraction)
     geo = cell_geometry(scene.shape, scene.boundary, (side, side))
-    cells = float(geo[2]) * float(geo[3])
+    cells = float(geo.nx) * float(geo.ny)
     capacity = min(cell_capacity(scene.shape, geo), n)
     samples = strain / sample_every
     if not math.isfinite(cells * samples):

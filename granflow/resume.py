@@ -2,7 +2,7 @@
 
 from .integrators import EventDriven
 from .io.errors import RunFileError
-from .io.layout import loads
+from .io.layout import VERSION, loads
 from .io.read import flat_datasets, open_run, scene_of
 from .observables import from_dict as observable_from_dict
 from .run import RunProgress, RunSettings
@@ -27,10 +27,17 @@ def resume(path):
     Raises
     ------
     RunFileError
-        The file is missing, not a run file, corrupt, or of an integrator that cannot be
+        The file is missing, not a run file, corrupt, written by an older granflow
+        (whose checkpoint this engine does not read), or of an integrator that cannot be
         continued (only ``EventDriven`` runs can).
     """
     with open_run(path) as f:
+        version = int(f.attrs["format_version"])
+        if version < VERSION:
+            raise RunFileError(
+                f"{path} was written by an older granflow (run-file format {version}; "
+                f"this one writes {VERSION}): granflow.load reads its results, but its "
+                "run cannot be continued; start a new run")
         scene = scene_of(f)
         integ = loads(f.attrs["integrator"])
         if integ.pop("type", None) != "EventDriven":

@@ -189,3 +189,19 @@ def test_results_say_what_was_measured(tmp_path):
         assert r.scene.to_dict() == scene.to_dict()
         assert r.n_bodies == state.n and r.seed == 7
         assert r.area_fraction == pytest.approx(phi, rel=1e-12)
+
+
+def test_a_format_1_file_loads_with_todays_keys_and_is_not_resumed(tmp_path):
+    scene, state = scene_and_state()
+    path = tmp_path / "old.h5"
+    gf.Simulation(scene, state).run(strain=0.5, equilibrate=0.2, out=path, progress=False)
+    with h5py.File(path, "r+") as f:              # as granflow wrote it before format 2
+        f.attrs["format_version"] = 1
+        g = f["observables/temperature/results"]
+        g.move("Tx", "T_x")
+    res = gf.load(path)
+    assert "Tx" in res.observables["temperature"] and "T_x" not in res.observables["temperature"]
+    assert res["Tx"].value == res.observables["temperature"]["Tx"].value
+    with pytest.raises(gf.RunFileError, match="older granflow.*format 1.*cannot be continued"):
+        gf.resume(path)
+

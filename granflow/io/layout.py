@@ -14,7 +14,10 @@ import json
 from ..state import ARRAYS
 
 FORMAT = "granflow-run"
-VERSION = 2  # 2: the observables store their results under the public names
+# 2: the observables store their results under the public names, the engine its
+# checkpoint by the names of the compiled loops' state (1: gf.load reads it, with the
+# old result keys mapped; gf.resume refuses it)
+VERSION = 2
 
 STATE_UNITS = {name: units for name, (units, _) in ARRAYS.items()}
 
