@@ -403,7 +403,9 @@ class Study:
             Run on this cluster instead of a local pool (its workers must see ``out``
             at the same path).
         progress : bool
-            One line on stderr per finished run, with the study's progress and ETA.
+            One line on stderr per finished run, with the study's progress and ETA
+            (False: quiet, but for the run files moved aside and lost workers, which
+            are always said).
 
         Returns
         -------
@@ -600,7 +602,7 @@ def _execute(todo, out, index, workers, client, say, total, done_before):
         eta = elapsed * (cost_left - cost_done) / cost_done if cost_done else math.nan
         if result["status"] == "failed":
             failed += 1
-            say(f"FAILED {result['file']}: {result['error']}", force=True)
+            say(f"FAILED {result['file']}: {result['error']}")
         else:
             say(f"done {result['file']} (cpu {result['cpu_s']:.1f} s)")
         say(f"{finished} of {total} runs finished, {failed} failed, "

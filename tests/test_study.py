@@ -271,7 +271,7 @@ def test_truncated_and_deleted_run_files_are_run_again(done, tmp_path, capfd):
                           for k, r in enumerate(done[1].rows)]
 
 
-def test_an_interrupted_run_is_continued(done, tmp_path, monkeypatch):
+def test_an_interrupted_run_is_continued(done, tmp_path, monkeypatch, capfd):
     out = copy_of(done, tmp_path)
     name = "phi0.5-ld1-e0.9-n40-seed2.h5"
     (out / name).unlink()
@@ -293,7 +293,9 @@ def test_an_interrupted_run_is_continued(done, tmp_path, monkeypatch):
     assert stopped.info["phase"] == "measure" and stopped.info["samples"] == 5
     groups, _ = study_module.study_status(out)
     assert groups["incomplete"] == [name]
+    capfd.readouterr()
     again = small_study().run(out, workers=2, progress=False)
+    assert capfd.readouterr().err == ""          # progress=False: quiet
     finished = gf.load(out / name)
     reference = gf.load(done[0] / name)
     assert finished.info["samples"] == reference.info["samples"] == 20
