@@ -229,10 +229,10 @@ def test_invalid_parameters_and_initial_overlap():
 def test_an_inherited_overlap_does_not_stall_the_halving():
     """Two dumbbells left overlapping by 0.1 D (as a step accepted at the smallest
     step leaves them) and receding at relative speed 1: no shorter step can remove that
-    overlap, so it must not halve the step. It used to halve down to dt /
+    overlap, so it must not halve the step. Halving for it would go down to dt /
     2^max_halvings and stay there until the pair separated: here 0.1 time units in
     steps of 1e-2 / 2^10, 10^4 steps instead of 10; with the default 30 halvings, a
-    stall (a run at area fraction 0.7 made no progress for 15 minutes)."""
+    stall."""
     shape = gf.FusedDisks.dumbbell(1.0)
     scene = _scene(shape)
     state = gf.State(np.array([[5.0, 5.0], [10.0, 5.0]]), np.zeros((2, 2)),

@@ -28,8 +28,8 @@ One attempt at a step of length h from the step start (arrays ``*0``):
    the step is accepted and the overlap counted. An inherited overlap - a pair that
    already overlapped at the step start (left so by an accepted step, or a resting
    contact at the tolerance) and ends it no deeper (within tol) - is counted but does
-   not halve the step, since no shorter step removes it; halving for it used to shrink
-   every following step to the smallest one until the pair separated, a stall.
+   not halve the step, since no shorter step removes it (halving for it would shrink
+   every following step to the smallest one until the pair separated, a stall).
 5. with DIAGNOSE, an accepted step is audited: every pair whose trajectories (free
    flights between at most one collision per body) came within range is searched for a
    contact inside the step with ``time_to_contact``; one found in a pair not

@@ -42,8 +42,8 @@ def test_speed_scaling(shape, speed):
 def test_box_six_bounding_radii(boundary):
     """The smallest box allowed: 6 bounding radii a side (3 interaction ranges, 3 cells
     per side). Could go wrong: a pair re-colliding through another x-image than the one
-    nearest when it was predicted (a 4-radii box lost such a collision before cells
-    chose the image), a body meeting itself through the sheared boundary,
+    nearest when it was predicted (cells choose the image for that), a body meeting
+    itself through the sheared boundary,
     double-counted cells. 3 dumbbells, 20000 collisions: no overlap, p_y conserved,
     energy conserved without shear."""
     shape = gf.FusedDisks.dumbbell(1.0)
