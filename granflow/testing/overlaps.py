@@ -27,7 +27,7 @@ def find_overlaps(scene, state, tol=None):
     state = prepared_state(scene, state)
     boundary = scene.boundary
     geo = cell_geometry(scene.shape, boundary, state.box)
-    band_x0 = np.zeros(int(geo[3]))
+    band_x0 = np.zeros(int(geo.ny))
     fs = np.zeros(8)
     fs[1] = state.shear_offset
     loop = loop_for(scene, record=False)
