@@ -112,13 +112,23 @@ class LoopEngine:
                      np.array([self.geo.lx, self.geo.ly]), self.time,
                      float(self.clock[0]["shear_offset"]) % self.geo.lx)
 
+    def _log_buffer(self, capacity):
+        """The loop's collision-log arrays of ``capacity`` rows, allocated once per
+        engine and reused: each ``advance`` copies out the rows it logged (zeroing
+        several MB for every sample interval cost about 0.5 ms, a sixth of a sample
+        of the paper's observables at N = 216)."""
+        buffers = self.__dict__.setdefault("_log_buffers", {})
+        if capacity not in buffers:
+            buffers[capacity] = log_arrays(capacity)
+        return buffers[capacity]
+
     def advance(self, duration, record=True):
         """Advance by ``duration`` exactly; returns a CollisionLog (None if not record)."""
         duration = float(duration)
         if not math.isfinite(duration) or duration < 0.0:
             raise ParameterError(f"duration must be finite and >= 0, got {duration!r}")
         loop = self._loop(record)
-        log = log_arrays(self._log_capacity() if record else 0)
+        log = self._log_buffer(self._log_capacity() if record else 0)
         pieces = []
         e0 = self.clock[0]["energy_lost"]
         start = self.time
