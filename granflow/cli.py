@@ -50,7 +50,6 @@ from .simulation import Simulation
 from .study import Study, connect, load_study, study_status
 from .testing import find_overlaps
 
-DEFAULT_SCENE = dict(config.DEFAULTS)   # the built-in scene
 EXIT_FAILED_RUNS = 1             # a study with failed runs
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130

@@ -166,6 +166,10 @@ class Run:
                     " has no orientation): leave it out (observables.paper(scene) "
                     "chooses those that apply)")
         self.simulation = simulation
+        state = simulation.state   # the number of bodies and the box stay as they are
+        self.n_bodies = state.n
+        self.area_fraction = state.n * simulation.scene.shape.area / float(
+            state.box[0] * state.box[1])
         self.observables = list(observables)
         self.settings = settings
         self.progress = RunProgress() if progress is None else progress
@@ -366,12 +370,11 @@ class Run:
                 {k: v for k, v in unmet.items() if v}}
 
     def _results(self):
-        sim = self.simulation
-        state = sim.state
-        phi = state.n * sim.scene.shape.area / float(state.box[0] * state.box[1])
         return Results.from_observables(self.observables, self.info(), path=self.out,
-                                        scene=sim.scene, n_bodies=state.n,
-                                        area_fraction=phi, seed=self.settings.seed)
+                                        scene=self.simulation.scene,
+                                        n_bodies=self.n_bodies,
+                                        area_fraction=self.area_fraction,
+                                        seed=self.settings.seed)
 
     def record(self, results=None):
         """The ``RunRecord`` of the run as it stands (``results``: its current

@@ -1,6 +1,6 @@
 """docs/running.md's table of the default scene is what `granflow run` gives today.
 
-The default scene (``granflow.cli.DEFAULT_SCENE``) is run as the command runs it and
+The default scene (``granflow.config.DEFAULTS``) is run as the command runs it and
 its results are printed as the page prints them (``table``); the page must hold that
 table exactly. The run is deterministic for one machine and build, so a change of the
 engine, the observables or the statistics that moves a number shows up here. To

@@ -114,9 +114,8 @@ class LoopEngine:
 
     def _log_buffer(self, capacity):
         """The loop's collision-log arrays of ``capacity`` rows, allocated once per
-        engine and reused: each ``advance`` copies out the rows it logged (zeroing
-        several MB for every sample interval cost about 0.5 ms, a sixth of a sample
-        of the paper's observables at N = 216)."""
+        engine and reused: each ``advance`` copies out the rows it logged, so a run
+        that advances once per sample interval does not zero a fresh log each time."""
         buffers = self.__dict__.setdefault("_log_buffers", {})
         if capacity not in buffers:
             buffers[capacity] = log_arrays(capacity)

@@ -42,15 +42,8 @@ STRESS_COMPONENTS = ("xx", "xy", "yx", "yy")
 class Profiles(SlabObservable):
     """Profiles across y, one value per slab (the paper's figure 3).
 
-    Parameters
-    ----------
-    slabs : int
-        Equal slabs across y: the profiles' resolution and the local mean
-        velocity. Default 10.
-    mean : str
-        Which mean the fluctuations are taken about: "run" (default, the paper's),
-        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
-        temperatures").
+    Parameters: ``slabs`` (here also the profiles' resolution) and ``mean``, as for
+    ``SlabObservable``.
     """
 
     name = "profiles"

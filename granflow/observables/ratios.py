@@ -42,14 +42,7 @@ KEYS = ("T_phi2_1me2", "nu_over_phi_sqrtT", "p_over_T", "p_over_nu_sqrtT",
 class PaperRatios(SlabObservable):
     """The paper's dimensionless ratios of stress, temperature and collision frequency.
 
-    Parameters
-    ----------
-    slabs : int
-        Equal slabs across y for the local mean velocity. Default 10.
-    mean : str
-        Which mean the fluctuations are taken about: "run" (default, the paper's),
-        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
-        temperatures").
+    Parameters: ``slabs`` and ``mean``, as for ``SlabObservable``.
     """
 
     name = "ratios"

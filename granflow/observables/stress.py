@@ -42,15 +42,8 @@ class Stress(SlabObservable):
     """The pressure tensor, kinetic and collisional parts (m / tau^2; positive in
     compression, docs/conventions.md, "Stress sign convention").
 
-    Parameters
-    ----------
-    slabs : int
-        Equal slabs across y for the local mean velocity of the
-        kinetic part. Default 10.
-    mean : str
-        Which mean the fluctuations are taken about: "run" (default, the paper's),
-        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
-        temperatures").
+    Parameters: ``slabs`` (for the kinetic part's local mean velocity) and ``mean``, as
+    for ``SlabObservable``.
     """
 
     name = "stress"

@@ -24,14 +24,7 @@ from .kinematics import temperature_series, total_temperature
 class GranularTemperature(SlabObservable):
     """The granular temperatures T_x, T_y, T_omega and T (m D^2 / tau^2).
 
-    Parameters
-    ----------
-    slabs : int
-        Equal slabs across y for the local mean velocity. Default 10.
-    mean : str
-        Which mean the fluctuations are taken about: "run" (default, the paper's),
-        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
-        temperatures").
+    Parameters: ``slabs`` and ``mean``, as for ``SlabObservable``.
     """
 
     name = "temperature"

@@ -35,7 +35,8 @@ COMPONENTS = ("x", "y", "w")
 
 @attrs.define(eq=False, slots=False)
 class VelocityDistribution(SlabObservable):
-    """Distributions of the scaled velocity fluctuations f_x, f_y, f_w.
+    """Distributions of the scaled velocity fluctuations f_x, f_y, f_w; ``slabs`` and
+    ``mean`` as for ``SlabObservable``.
 
     Parameters
     ----------
@@ -43,12 +44,6 @@ class VelocityDistribution(SlabObservable):
         Histogram bins. Default 40.
     extent : float
         The histograms cover [-extent, extent] in units of the rms. Default 5.
-    slabs : int
-        Equal slabs across y for the local mean velocity. Default 10.
-    mean : str
-        Which mean the fluctuations are taken about: "run" (default, the paper's),
-        "snapshot" or "imposed" (docs/conventions.md, "Fluctuations and
-        temperatures").
     """
 
     bins: int = attrs.field(default=40, converter=int)
