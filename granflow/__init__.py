@@ -21,7 +21,8 @@ from .shapes import Disk, FusedDisks, Shape
 from .simulation import Simulation
 from .state import State
 from .study import Study, StudyResults, load_study
-from . import equilibration, io, observables, plots, statistics, testing
+from .figures import paper_figures
+from . import equilibration, figures, io, observables, plots, statistics, testing
 
 from ._version import __version__
 
@@ -30,7 +31,7 @@ __all__ = [
     "FusedDisks", "GranflowError", "InelasticCollapse", "Integrator", "LeesEdwards",
     "NormalRestitution", "NoSteadyStateWarning", "OverlapError", "ParameterError",
     "Periodic", "Results", "Retrospective", "RunFileError", "Scene", "Shape",
-    "Simulation", "State", "Study", "StudyResults", "TCModel", "equilibration",
-    "initial_state", "io", "load", "load_study", "observables", "plots", "register",
-    "resume", "statistics", "testing", "time_to_contact",
+    "Simulation", "State", "Study", "StudyResults", "TCModel", "equilibration", "figures",
+    "initial_state", "io", "load", "load_study", "observables", "paper_figures", "plots",
+    "register", "resume", "statistics", "testing", "time_to_contact",
 ]

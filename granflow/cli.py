@@ -13,8 +13,9 @@ granflow bench: speed benchmarks (granflow bench --help).
 granflow study run FILE --out DIR [--workers K | --scheduler ADDRESS]: run a study (a
     grid of scenes x seeds, granflow.study) on a local pool or a dask cluster, or what
     is missing of it; granflow study status DIR: its runs done, incomplete, failed;
-    granflow study summary DIR [--csv PATH] [--json]: its table. These exit with 1 if
-    a run of the study failed (listed on stderr).
+    granflow study summary DIR [--csv PATH] [--json]: its table; granflow study figures
+    DIR -o OUTDIR: the paper's figures 3-16, fits.csv and grid.csv (granflow.figures).
+    These exit with 1 if a run of the study failed (listed on stderr).
 --plugin MODULE (any command, repeatable) imports a plugin module first.
 
 Keys and defaults of run: granflow.config. Every failure caused by the input (flags,
@@ -37,6 +38,7 @@ from .bench import add_arguments as add_bench_arguments, main as bench_main
 from .boundaries import Periodic
 from .codegen import cache_dir
 from .errors import GranflowError, ParameterError
+from .figures import paper_figures
 from .initial import initial_state
 from .integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
 from .io import load
@@ -410,6 +412,12 @@ def _study_summary(args):
     return _failures(results.failed)
 
 
+def _study_figures(args):
+    results = load_study(args.dir)
+    paper_figures(results, args.output)
+    return _failures(results.failed)
+
+
 def _study_table(results):
     """Each scene: its name, seeds and where the errors come from, then every result
     with its error."""
@@ -426,7 +434,8 @@ def _study_table(results):
 
 COMMANDS = {"run": _run, "summary": _summary, "snapshot": _plot, "profiles": _plot,
             "bench": _bench, "study": None}
-STUDY_COMMANDS = {"run": _study_run, "status": _study_status, "summary": _study_summary}
+STUDY_COMMANDS = {"run": _study_run, "status": _study_status, "summary": _study_summary,
+                  "figures": _study_figures}
 
 
 def _plugin_argument(parser, dest):
@@ -481,7 +490,8 @@ def _parser():
 
 def _study_parsers(sub):
     """The ``granflow study`` command group; returns its subcommands' parsers."""
-    g = sub.add_parser("study", help="a grid of scenes x seeds: run, status, summary",
+    g = sub.add_parser("study", help="a grid of scenes x seeds: run, status, summary, "
+                                      "figures",
                        description="Studies: a grid of scenes times seeds, one run file "
                                    "per run (docs/studies.md). Exit code 1 if a run of "
                                    "the study failed.")
@@ -516,7 +526,16 @@ def _study_parsers(sub):
     sm.add_argument("--csv", metavar="PATH", help="also write the table as CSV")
     sm.add_argument("--json", action="store_true",
                     help="one JSON list of rows instead of text")
-    return [r, st, sm]
+    fg = gsub.add_parser("figures", help="the paper's figures 3-16 and fits of S",
+                         description="Write the paper's figures fig03.png ... fig16.png "
+                                     "(what the study has of each), fits.csv (the power "
+                                     "laws of S, eqs. 3.2 and 3.4) and grid.csv (the "
+                                     "table) into OUTDIR, saying what each figure lacks "
+                                     "(docs/studies.md).")
+    fg.add_argument("dir", help="the study's folder (study run --out)")
+    fg.add_argument("-o", "--output", required=True, metavar="OUTDIR",
+                    help="folder of the figures and tables (made if missing)")
+    return [r, st, sm, fg]
 
 
 def _import_plugins(modules):

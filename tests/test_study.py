@@ -175,7 +175,7 @@ def test_study_files_and_their_errors(tmp_path):
     assert len(gf.Study.from_toml(scenes).runs()) == 2
     quick = gf.Study.from_toml(os.path.join(os.path.dirname(__file__), "..", "examples",
                                             "paper", "quick.toml"))
-    assert len(quick.runs()) == 8
+    assert len(quick.runs()) == 16
     for text, words in [("[grid]\narea_fraction = []\n", "empty list"),
                         ("[grid]\nphi = [0.3]\n", "unknown key phi in grid"),
                         ("[grid]\narea_fraction = [0.3]\n[runs]\n", "unknown key runs"),
@@ -440,20 +440,21 @@ def test_the_study_files_of_the_docs(tmp_path):
 
 
 def test_the_quick_paper_study_runs_from_the_command_line(tmp_path, capsys):
-    """examples/paper/quick.toml end to end, as a user types it (about 25-50 s on 2
-    cores): 8 runs, a table of 4 scenes with errors from their 2 seeds."""
+    """examples/paper/quick.toml end to end, as a user types it (about 45-80 s on 2
+    cores): 16 runs, a table of 8 scenes with errors from their 2 seeds."""
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     toml = os.path.join(root, "examples", "paper", "quick.toml")
     out = tmp_path / "quick"
     assert cli.main(["study", "run", toml, "--out", str(out)]) == 0
-    assert "8 runs of 4 scenes finished" in capsys.readouterr().out
+    assert "16 runs of 8 scenes finished" in capsys.readouterr().out
     assert cli.main(["study", "summary", str(out), "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
-    assert len(rows) == 4 and {r["seeds"] for r in rows} == {2}
+    assert len(rows) == 8 and {r["seeds"] for r in rows} == {2}
     for r in rows:
         assert 0.0 < r["S"] < 1.0 and r["T"] > 0.0 and r["nu"] > 0.0
         assert 0.0 < r["T_err"] < r["T"] and r["err_from"] == "seeds"
-    # the paper's trend: at one area fraction, the more inelastic scene is colder
-    by = {(r["area_fraction"], r["restitution"]): r for r in rows}
+    # the paper's trend: at one area fraction and L/D, the more inelastic scene is colder
+    by = {(r["area_fraction"], r["aspect"], r["restitution"]): r for r in rows}
     for phi in (0.3, 0.5):
-        assert by[(phi, 0.7)]["T"] < by[(phi, 0.9)]["T"]
+        for ld in (0.5, 1.0):
+            assert by[(phi, ld, 0.7)]["T"] < by[(phi, ld, 0.9)]["T"]
