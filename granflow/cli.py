@@ -521,7 +521,8 @@ def _study_parsers(sub):
     sm = gsub.add_parser("summary", help="the study's table: one row per scene",
                          description="Every result of the finished runs, combined over "
                                      "seeds: mean and standard error (from the seeds' "
-                                     "spread with 2 or more seeds, else the run's own).")
+                                     "spread with 4 or more seeds, else from the runs' "
+                                     "own errors).")
     sm.add_argument("dir", help="the study's folder (study run --out)")
     sm.add_argument("--csv", metavar="PATH", help="also write the table as CSV")
     sm.add_argument("--json", action="store_true",

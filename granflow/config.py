@@ -21,7 +21,7 @@ import attrs
 from .boundaries import LeesEdwards, Periodic
 from .errors import ParameterError
 from .integrators.event_driven import cell_capacity, cell_geometry
-from .rules import NormalRestitution
+from .rules import NormalRestitution, TCModel
 from .scene import Scene
 from .shapes import Disk, FusedDisks
 
@@ -65,6 +65,11 @@ RUN_KEYS = (
            "(0, 1)", metavar="PHI", scene=True),
     RunKey("restitution", 0.8, float, "normal coefficient of restitution e, in (0, 1]",
            metavar="E", scene=True),
+    RunKey("contact_time", None, float, "TC model (Luding & McNamara 1998): a collision "
+           "within this time (in 1/shear rate) of either body's previous one is elastic; "
+           "none: the plain rule. The remedy where dense, inelastic scenes collapse: "
+           "1e-6 to 1e-5 leave S and T unchanged (docs/accuracy.md)", metavar="TIME",
+           scene=True),
     RunKey("shear_rate", 1.0, float, "Lees-Edwards shear rate in 1/time, magnitude 1e-6 "
            "to 1e6; 0 for a periodic box without shear (strain is then time)",
            metavar="RATE", scene=True),
@@ -175,7 +180,7 @@ def merged(*layers):
         raise ParameterError(f"shape must be one of {', '.join(SHAPES)}, got "
                              f"{cfg['shape']!r}")
     for key in RUN_KEYS:
-        if key.kind is not str:
+        if key.kind is not str and cfg[key.name] is not None:
             cfg[key.name] = _number(key.name, cfg[key.name], key.kind)
     if not 0.0 < cfg["area_fraction"] < 1.0:
         raise ParameterError(f"area_fraction must be in (0, 1), got "
@@ -191,6 +196,9 @@ def merged(*layers):
             "(m = 1, D = 1) and settle at T ~ (shear_rate D)^2, so other rates spend "
             "the run heating or cooling across many decades. Results scale as "
             "T / (shear_rate D)^2 and strain: shear_rate 1 gives them all")
+    if cfg["contact_time"] is not None and not cfg["contact_time"] > 0.0:
+        raise ParameterError(f"contact_time must be > 0 (typically 1e-6 to 1e-5), got "
+                             f"{cfg['contact_time']!r}; leave it out for the plain rule")
     if cfg["seed"] < 0:
         raise ParameterError(f"seed must be an integer >= 0, got {cfg['seed']}")
     if cfg["shape"] == "disk" and any(layer.get("aspect") is not None for layer in layers):
@@ -210,10 +218,14 @@ def merged(*layers):
 
 
 def build_scene(cfg):
-    """The Scene of a configuration (``shear_rate`` 0: a periodic box)."""
+    """The Scene of a configuration (``shear_rate`` 0: a periodic box; ``contact_time``
+    set: the TC model around the normal restitution)."""
     shape = Disk() if cfg["shape"] == "disk" else FusedDisks.dumbbell(cfg["aspect"])
     boundary = LeesEdwards(cfg["shear_rate"]) if cfg["shear_rate"] else Periodic()
-    return Scene(shape, NormalRestitution(cfg["restitution"]), boundary)
+    rule = NormalRestitution(cfg["restitution"])
+    if cfg["contact_time"] is not None:
+        rule = TCModel(rule, cfg["contact_time"])
+    return Scene(shape, rule, boundary)
 
 
 def scene_mismatch(cfg, given, scene, n, area_fraction):
@@ -223,7 +235,7 @@ def scene_mismatch(cfg, given, scene, n, area_fraction):
     if not keys:
         return None
     want = build_scene(cfg)
-    parts = {"shape": ("shape", "aspect"), "rule": ("restitution",),
+    parts = {"shape": ("shape", "aspect"), "rule": ("restitution", "contact_time"),
              "boundary": ("shear_rate",)}
     for part, part_keys in parts.items():
         mine, theirs = getattr(want, part).to_dict(), getattr(scene, part).to_dict()
@@ -311,7 +323,8 @@ def scene_toml():
     for key in RUN_KEYS:
         lines += ["# " + part for part in textwrap.wrap(f"{key.name}: {key.help}", 86)]
         if key.default is None:
-            example = {"out": '"run.h5"', "target_error": "{ S = 0.005, T = 0.01 }"}
+            example = {"out": '"run.h5"', "target_error": "{ S = 0.005, T = 0.01 }",
+                       "contact_time": "1e-05"}
             lines += [f"# {key.name} = {example.get(key.name, '...')}"]
         else:
             value = f'"{key.default}"' if isinstance(key.default, str) else \

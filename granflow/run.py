@@ -17,7 +17,8 @@ A run has two phases.
 2. **Measurement**: the observables are started on the state after equilibration and
    fed one interval of ``sample_every`` at a time (the protocol of
    ``granflow.observables.base``), up to ``strain``. With ``target_error`` (result
-   name -> standard error) the run checks every ``TARGET_CHECK`` samples and stops as
+   name -> standard error) the run checks at ``stopping.target_check_due`` sample counts
+   (every 16 samples at first, 10 checks per doubling later) and stops as
    soon as every named error is reached (``granflow.stopping``): relative to the value for
    results with units (T, p, nu, ...), absolute for dimensionless ones (S, theta_p,
    ratios), and only where the error can be trusted (the blocking found its plateau and
@@ -48,9 +49,8 @@ from .observables import paper
 from .observables.driver import observe_interval
 from .progress import ProgressBar
 from .results import Results, check_names, measurable, names_of
-from .stopping import estimates_so_far, target_status, units_of
+from .stopping import estimates_so_far, target_check_due, target_status, units_of
 
-TARGET_CHECK = 16         # samples between target-error checks
 CHECKPOINT_EVERY = 30.0   # default wall-clock seconds between writes of the run file
 
 
@@ -276,8 +276,7 @@ class Run:
         p.stopped_by = "strain"
         self._measure0 = (time.monotonic(), p.samples)
         while p.samples < s.total_samples:
-            if s.target_error and p.samples and p.samples % TARGET_CHECK == 0 \
-                    and self.target_met():
+            if s.target_error and target_check_due(p.samples) and self.target_met():
                 p.stopped_by = "target"
                 break
             observe_interval(sim, self.observables, dt)
@@ -416,5 +415,5 @@ def check_new_file(out):
 
 
 __all__ = ["CHECKPOINT_EVERY", "EQUILIBRATE_CAP", "EQUILIBRATE_CHUNK", "EQUILIBRATE_MIN",
-           "Run", "RunProgress", "RunRecord", "RunSettings", "TARGET_CHECK",
-           "check_new_file", "default_observables"]
+           "Run", "RunProgress", "RunRecord", "RunSettings", "check_new_file",
+           "default_observables"]

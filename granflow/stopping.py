@@ -11,6 +11,25 @@ import math
 
 from .results import locate
 
+TARGET_CHECK = 16         # samples between target-error checks in a run's first 320
+CHECKS_PER_DOUBLING = 10  # then as many checks per doubling of the samples
+
+
+def target_check_due(samples):
+    """Whether a run checks its target errors after ``samples`` samples: every
+    ``TARGET_CHECK`` samples up to 2 x CHECKS_PER_DOUBLING x TARGET_CHECK, then every
+    step = TARGET_CHECK x 2^floor(log2(samples / (CHECKS_PER_DOUBLING x TARGET_CHECK)))
+    samples, i.e. ``CHECKS_PER_DOUBLING`` checks per doubling. A check costs time
+    proportional to the samples so far, so the checks of a run cost about
+    2 x CHECKS_PER_DOUBLING times one final evaluation instead of growing as the
+    square of its length; a run stops at most 1 / CHECKS_PER_DOUBLING (10 %) later than
+    its target is reached. A function of the count alone, so that a resumed run checks
+    where the uninterrupted one does."""
+    if samples <= 0:
+        return False
+    doublings = max(samples // (CHECKS_PER_DOUBLING * TARGET_CHECK), 1).bit_length() - 1
+    return samples % (TARGET_CHECK << doublings) == 0
+
 
 def estimates_so_far(observables, names, cut=None):
     """name -> Estimate of the named results from the samples so far (only their

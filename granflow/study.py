@@ -2,8 +2,9 @@
 process pool or a dask.distributed cluster, resumable, combined into one table.
 
 A study is scenes x seeds over the run keys of ``granflow.config`` (``RUN_KEYS``): the
-scene keys (shape, aspect, n, area_fraction, restitution, shear_rate) vary from scene
-to scene (``grid``: the product of lists, or an explicit list of scenes), the other
+scene keys (shape, aspect, n, area_fraction, restitution, contact_time, shear_rate)
+vary from scene to scene (``grid``: the product of lists, a union of such grids, or an
+explicit list of scenes), the other
 run keys (strain, equilibrate, sample_every, target_error) are shared (``run``).
 Every run is built as ``granflow run`` builds one (``initial_state`` with the run's
 seed, ``Simulation``, ``Simulation.run(out=...)``) and writes its own run file
@@ -59,9 +60,11 @@ RUN_ONLY_KEYS = tuple(k.name for k in config.RUN_KEYS
                       if not k.scene and k.name not in ("seed", "out"))
 #: file-name parts of the scene keys, in file-name order
 NAME_PARTS = (("area_fraction", "phi"), ("aspect", "ld"), ("restitution", "e"),
-              ("n", "n"), ("shear_rate", "rate"))
+              ("contact_time", "tc"), ("n", "n"), ("shear_rate", "rate"))
 #: times a run lost with its pool's worker process is run again in a new pool
 POOL_RETRIES = 2
+#: seeds from which a scene's standard errors come from their spread (StudyResults)
+SEEDS_FOR_SPREAD = 4
 #: statuses of a run in the index
 STATUSES = ("pending", "running", "done", "failed")
 
@@ -74,12 +77,13 @@ def _number_text(x):
 def scene_name(cfg):
     """The file-name stem of a scene (a merged configuration): e.g.
     ``phi0.3-ld1-e0.9-n216`` (dumbbells), ``disk-phi0.3-e0.9-n216`` (disks); the shear
-    rate is added (``-rate2``) only where it is not 1."""
+    rate is added (``-rate2``) only where it is not 1, the TC model's contact time
+    (``-tc1e-05``) only where it is set."""
     parts = ["disk"] if cfg["shape"] == "disk" else []
     for key, tag in NAME_PARTS:
         if key == "aspect" and cfg["shape"] == "disk":
             continue
-        if key == "shear_rate" and cfg[key] == 1.0:
+        if (key == "shear_rate" and cfg[key] == 1.0) or cfg[key] is None:
             continue
         parts.append(tag + _number_text(cfg[key]))
     return "-".join(parts)
@@ -173,6 +177,28 @@ def _values(key, values):
     return values
 
 
+def _expanded(scene, where):
+    """The scenes of one entry of a list: itself, or where some of its values are lists
+    (a sub-grid, e.g. a ``[[grid]]`` table) the product of those lists."""
+    lists = {key: _values(f"{key} of {where}", v) if isinstance(v, list | tuple) else [v]
+             for key, v in scene.items()}
+    return [dict(zip(lists, combo)) for combo in itertools.product(*lists.values())]
+
+
+def _keep_measured_targets(checked):
+    """Refuse a target error on a result that no scene measures; a scene that does not
+    measure one (S of disks) stops on the other targets: its configuration keeps only
+    those. ``checked``: (configuration, observables) per scene."""
+    for name in checked[0][0]["target_error"] or {}:
+        if not any(measurable(name, obs) for _, obs in checked):
+            raise ParameterError(f"target_error names {name}, which the runs do not "
+                                 f"measure; they measure: {', '.join(names_of(checked[0][1]))}")
+    for cfg, obs in checked:
+        if cfg["target_error"]:
+            cfg["target_error"] = {name: error for name, error in cfg["target_error"].items()
+                                   if measurable(name, obs)} or None
+
+
 def _check_scene_keys(keys, where):
     for key in keys:
         if key in config.SCENE_KEYS:
@@ -216,8 +242,10 @@ class Study:
     grid : dict or list of dict
         A dict scene key -> list of values (the study runs their product), or a list
         of scenes, each a dict of scene keys (``granflow.config.SCENE_KEYS``: shape,
-        aspect, n, area_fraction, restitution, shear_rate; keys left out take their
-        value from ``run``, else the default of ``granflow.config.RUN_KEYS``).
+        aspect, n, area_fraction, restitution, contact_time, shear_rate; keys left out
+        take their value from ``run``, else the default of
+        ``granflow.config.RUN_KEYS``); an entry of the list whose values include lists
+        is a grid of its own (their product), so a list of grids is their union.
     run : dict, optional
         Keys shared by every run: any scene key not in ``grid`` (such as ``n``), and
         the run keys strain, equilibrate, sample_every (strains) and target_error
@@ -269,7 +297,7 @@ class Study:
                     raise ParameterError(f"scene {k + 1} must be a dict of scene keys, "
                                          f"got {scene!r}")
                 _check_scene_keys(scene, f"scene {k + 1}")
-                scenes.append(dict(scene))
+                scenes.extend(_expanded(scene, f"grid {k + 1}"))
             self.grid, self.scenes_given = None, [dict(s) for s in scenes]
         else:
             raise ParameterError(f"grid must be a dict scene key -> list of values or a "
@@ -278,7 +306,9 @@ class Study:
         self.seeds = _seeds(seeds)
         self.observables = observables
         self.observables_ref = None if observables is None else _reference(observables)
-        self.configs = [self._checked(scene) for scene in scenes]
+        checked = [self._checked(scene) for scene in scenes]
+        self.configs = [cfg for cfg, _ in checked]
+        _keep_measured_targets(checked)
         names = {}
         for k, cfg in enumerate(self.configs):
             name = scene_name(cfg)
@@ -288,7 +318,8 @@ class Study:
             names[name] = k
 
     def _checked(self, scene):
-        """The merged configuration of one scene (ParameterError naming the key)."""
+        """The merged configuration of one scene and its observables (ParameterError
+        naming the key)."""
         cfg = config.merged(self.run_keys, scene)
         RunSettings.checked(cfg["strain"], cfg["equilibrate"], cfg["sample_every"],
                             cfg["target_error"], CHECKPOINT_EVERY)
@@ -308,16 +339,13 @@ class Study:
             raise ParameterError(f"observables must return a list of granflow "
                                  f"observables, got {obs!r}")
         check_names(obs)
-        for name in cfg["target_error"] or {}:
-            if not measurable(name, obs):
-                raise ParameterError(f"target_error names {name}, which the runs do not "
-                                     f"measure; they measure: {', '.join(names_of(obs))}")
-        return cfg
+        return cfg, obs
 
     @classmethod
     def from_toml(cls, path):
-        """The study of a TOML file: a ``[grid]`` table (scene key = list of values) or
-        ``[[scene]]`` tables, a ``[run]`` table (shared keys, and ``seeds``, a count or
+        """The study of a TOML file: a ``[grid]`` table (scene key = list of values),
+        several ``[[grid]]`` tables (the union of their products, e.g. dumbbells and
+        disks) or ``[[scene]]`` tables, a ``[run]`` table (shared keys, and ``seeds``, a count or
         a list), and optionally ``observables = "module:function"`` at the top.
 
         Parameters
@@ -357,8 +385,8 @@ class Study:
             run = dict(data.get("run", {}))
             seeds = run.pop("seeds", 1)
             grid = data["grid"] if "grid" in data else data["scene"]
-            if "grid" in data and not isinstance(grid, dict):
-                raise ParameterError("grid must be a table [grid]")
+            if "grid" in data and not isinstance(grid, dict | list):
+                raise ParameterError("grid must be a table [grid] or tables [[grid]]")
             if "scene" in data and not isinstance(grid, list):
                 raise ParameterError("scene must be an array of tables [[scene]]")
             obs = data.get("observables")
@@ -807,15 +835,17 @@ class StudyResults:
     """The table of a study: one row per scene, its results combined over seeds.
 
     Every row has the scene keys (shape, aspect (None for disks), n, area_fraction,
-    restitution, shear_rate), ``scene`` (its name, the run files' stem), and for every
-    result ``<name>`` of the runs' ``Results.summary()``: ``<name>`` the mean over the
-    seeds and ``<name>_err`` its standard error, which is the standard error of the
-    mean of the seeds' values (sample standard deviation / sqrt(seeds)) when there are
-    2 or more seeds, else the run's own blocking error; ``err_from`` says which
-    ("seeds" or "blocking"). Then ``seeds`` (the number of finished runs),
-    ``collisions`` (summed over the runs: collisions measured) and ``cpu_s`` (CPU
-    seconds of the runs' workers, summed; a run's wall_s where not recorded). Units are
-    those of the results (``Results.units``).
+    restitution, contact_time (None: the plain rule), shear_rate), ``scene`` (its
+    name, the run files' stem), and for every result ``<name>`` of the runs'
+    ``Results.summary()``: ``<name>`` the mean over the k seeds and ``<name>_err`` its
+    standard error, which is the standard error of the mean of the seeds' values
+    (sample standard deviation / sqrt(k)) with ``SEEDS_FOR_SPREAD`` or more seeds, else
+    the runs' own blocking errors combined, sqrt(sum sigma_i^2) / k (a spread of 2 or 3
+    values is too rough an error: its own relative error is 1 / sqrt(2 (k - 1)), 71 %
+    for 2 seeds); ``err_from`` says which ("seeds" or "blocking"). Then ``seeds`` (the
+    number of finished runs), ``collisions`` (summed over the runs: collisions
+    measured) and ``cpu_s`` (CPU seconds of the runs' workers, summed; a run's wall_s
+    where not recorded). Units are those of the results (``Results.units``).
 
     Attributes
     ----------
@@ -845,14 +875,15 @@ class StudyResults:
         names = list(dict.fromkeys(name for res in results for name in res))
         for name in names:
             values = [float(res[name].value) for res in results if name in res]
+            errors = [float(res[name].error) for res in results if name in res]
             mean = sum(values) / len(values)
-            if len(values) >= 2:
+            if k >= SEEDS_FOR_SPREAD:
                 var = sum((v - mean) ** 2 for v in values) / (len(values) - 1)
                 err = math.sqrt(var / len(values))
             else:
-                err = next(float(res[name].error) for res in results if name in res)
+                err = math.sqrt(sum(e * e for e in errors)) / len(errors)
             row[name], row[f"{name}_err"] = mean, err
-        row["err_from"] = "seeds" if k >= 2 else "blocking"
+        row["err_from"] = "seeds" if k >= SEEDS_FOR_SPREAD else "blocking"
         row["seeds"] = k
         row["collisions"] = sum(int(res.info.get("collisions", 0)) for res in results)
         row["cpu_s"] = sum(float(e.get("cpu_s") or res.info.get("wall_s", 0.0))

@@ -7,10 +7,12 @@ not the physics (tests/test_observables.py does that).
 import math
 import re
 
+import numpy as np
 import pytest
 
 import granflow as gf
 from granflow.results import ORDER
+from granflow.stopping import target_check_due
 
 REQUIRED = ("S", "theta_p", "T", "Tx", "Ty", "Tw", "nu", "p", "sxx", "syy", "sxy", "syx",
             "sxy_over_p", "N1_over_p", "omega_mean", "dissipation", "energy_balance")
@@ -72,7 +74,7 @@ def test_target_error_stops_the_run_early_or_says_the_strain_ran_out():
     loose = gf.Simulation(scene, state).run(strain=50, equilibrate=2, progress=False,
                                             target_error={"nu": 0.05})
     assert loose.info["stopped_by"] == "target" and loose.info["target_met"] is True
-    assert loose.info["samples"] % gf.run.TARGET_CHECK == 0
+    assert target_check_due(loose.info["samples"])
     assert loose.info["strain"] < 50
     assert loose["nu"].error <= 0.05 * loose["nu"].value   # relative: nu has units
     assert loose["nu"].converged                            # only plateau errors count
@@ -80,6 +82,17 @@ def test_target_error_stops_the_run_early_or_says_the_strain_ran_out():
                                             target_error={"S": 1e-6})
     assert tight.info["stopped_by"] == "strain" and tight.info["target_met"] is False
     assert tight.info["strain"] == pytest.approx(3.2)
+
+
+def test_target_checks_thin_out_as_the_run_grows():
+    due = [n for n in range(-3, 5000) if target_check_due(n)]
+    assert due[:3] == [16, 32, 48] and 320 in due
+    steps = np.diff(due)
+    assert np.all(steps[:-1] <= steps[1:])                   # never denser later
+    late = steps / np.array(due[:-1])
+    assert np.all(late[np.array(due[:-1]) >= 160] <= 0.1 + 1e-12)  # at most 10 % late
+    for lo in (320, 640, 1280, 2560):                         # 10 per doubling
+        assert sum(lo <= n < 2 * lo for n in due) == 10
 
 
 def test_observables_from_the_constructor_and_bad_settings():

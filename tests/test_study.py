@@ -213,16 +213,24 @@ def test_results_combine_the_seeds_as_documented(done):
     assert set(rows) == {"phi0.3-ld1-e0.9-n40", "phi0.5-ld1-e0.9-n40"}
     for scene, row in rows.items():
         runs = [gf.load(out / f"{scene}-seed{k}.h5") for k in (1, 2)]
-        assert row["seeds"] == 2 and row["err_from"] == "seeds"
+        assert row["seeds"] == 2 and row["err_from"] == "blocking"
         assert row["area_fraction"] in (0.3, 0.5) and row["aspect"] == 1.0
         for name in ("S", "T", "p", "nu", "sxy_over_p"):
             x = np.array([r[name].value for r in runs])
+            sigma = np.array([r[name].error for r in runs])
             assert row[name] == pytest.approx(x.mean(), rel=1e-12)
-            assert row[f"{name}_err"] == pytest.approx(abs(x[0] - x[1]) / 2, rel=1e-9)
-            assert row[f"{name}_err"] == pytest.approx(x.std(ddof=1) / math.sqrt(2))
+            assert row[f"{name}_err"] == pytest.approx(math.hypot(*sigma) / 2, rel=1e-12)
         assert row["collisions"] == sum(r.info["collisions"] for r in runs)
         assert row["cpu_s"] > 0
         assert [r["S"].value for r in results.runs[scene]] == [r["S"].value for r in runs]
+    # four seeds (the same two runs twice): the seeds' spread
+    index = json.loads((out / study_module.INDEX).read_text())
+    pairs = [(index["entries"][f"{scene}-seed{k}.h5"], gf.load(out / f"{scene}-seed{k}.h5"))
+             for k in (1, 2)]
+    four = study_module.StudyResults({scene: pairs * 2}, [], str(out))
+    x = np.array([r["T"].value for _, r in pairs] * 2)
+    assert four.rows[0]["err_from"] == "seeds" and four.rows[0]["seeds"] == 4
+    assert four.rows[0]["T_err"] == pytest.approx(x.std(ddof=1) / 2, rel=1e-12)
     # one seed: the run's own (blocking) error
     one = gf.load_study(out, files=[f"{s}-seed1.h5" for s in rows])
     for scene, row in values(one).items():
@@ -238,8 +246,9 @@ def test_tables(done, tmp_path):
     assert frame["T"].tolist() == [r["T"] for r in results.rows]
     results.to_csv(tmp_path / "t.csv")
     lines = (tmp_path / "t.csv").read_text().splitlines()
-    assert len(lines) == 3 and lines[0].split(",")[:7] == [
-        "shape", "aspect", "n", "area_fraction", "restitution", "shear_rate", "scene"]
+    assert len(lines) == 3 and lines[0].split(",")[:8] == [
+        "shape", "aspect", "n", "area_fraction", "restitution", "contact_time",
+        "shear_rate", "scene"]
 
 
 # -- resuming ------------------------------------------------------------------------------
@@ -402,7 +411,7 @@ def test_the_command_line(done, tmp_path, capsys):
     assert "done: 4" in capsys.readouterr().out
     assert cli.main(["study", "summary", str(out), "--csv", str(tmp_path / "t.csv")]) == 0
     text = capsys.readouterr().out
-    assert "scene phi0.5-ld1-e0.9-n40: 2 seed(s), errors from seeds" in text
+    assert "scene phi0.5-ld1-e0.9-n40: 2 seed(s), errors from blocking" in text
     assert (tmp_path / "t.csv").exists()
     assert cli.main(["study", "summary", str(out), "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
@@ -452,7 +461,7 @@ def test_the_quick_paper_study_runs_from_the_command_line(tmp_path, capsys):
     assert len(rows) == 8 and {r["seeds"] for r in rows} == {2}
     for r in rows:
         assert 0.0 < r["S"] < 1.0 and r["T"] > 0.0 and r["nu"] > 0.0
-        assert 0.0 < r["T_err"] < r["T"] and r["err_from"] == "seeds"
+        assert 0.0 < r["T_err"] < r["T"] and r["err_from"] == "blocking"
     # the paper's trend: at one area fraction and L/D, the more inelastic scene is colder
     by = {(r["area_fraction"], r["aspect"], r["restitution"]): r for r in rows}
     for phi in (0.3, 0.5):
