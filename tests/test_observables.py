@@ -407,6 +407,135 @@ def test_protocol_and_serialisation():
         obs.from_dict({"type": "NoSuchThing"})
 
 
+class Replay:
+    """Stands in for a Simulation in ``observe_interval``: recorded (log, state) pairs."""
+
+    def __init__(self, scene, intervals):
+        self.scene, self._intervals, self.state = scene, iter(intervals), None
+
+    def advance(self, duration, record=True):
+        log, self.state = next(self._intervals)
+        return log
+
+
+@pytest.mark.parametrize("shape, mean", [(None, "run"), (None, "snapshot"),
+                                         (None, "imposed"), (gf.Disk(), "run")])
+def test_the_driver_shares_per_sample_work_without_changing_any_value(shape, mean):
+    """observe_interval hands one Shared to every observable of a snapshot / a log;
+    fed one by one without it (each computing its own), every series, result and
+    histogram is the same bit for bit."""
+    scene = sheared_scene(shape=shape)
+    sim = gf.Simulation(scene, gf.initial_state(scene, 40, 0.5, seed=4))
+    sim.advance(2.0, record=False)
+    start = sim.state
+    intervals = [(sim.advance(0.2), sim.state) for _ in range(25)]
+
+    def fresh():
+        return [type(o)(**{**o.parameters(), **({"mean": mean} if "mean" in o.parameters()
+                                                else {})}) for o in obs.paper(scene)]
+
+    shared = fresh()
+    for o in shared:
+        o.start(scene, start)
+    replay = Replay(scene, intervals)
+    for _ in intervals:
+        obs.observe_interval(replay, shared, 0.2)
+    alone = [feed(o, scene, [start] + [st for _, st in intervals],
+                  [log for log, _ in intervals], 0.2) for o in fresh()]
+    for a, b in zip(shared, alone):
+        sa, sb = a.series(), b.series()
+        assert sa.keys() == sb.keys()
+        for k in sa:
+            np.testing.assert_array_equal(sa[k], sb[k], err_msg=f"{a.name} {k}")
+        ra, rb = a.result(), b.result()
+        assert ra.keys() == rb.keys()
+        for k in ra:
+            np.testing.assert_array_equal(ra[k].value, rb[k].value, err_msg=f"{a.name} {k}")
+            np.testing.assert_array_equal(ra[k].error, rb[k].error, err_msg=f"{a.name} {k}")
+        for k, h in a.histograms().items():
+            np.testing.assert_array_equal(h.density, b.histograms()[k].density)
+            np.testing.assert_array_equal(h.error, b.histograms()[k].error)
+
+
+def test_observables_without_the_shared_keyword_are_driven_as_before():
+    """A custom observable (docs/observables.md's kind) and a subclass of a built-in
+    whose ``sample`` does not take ``shared`` get the protocol's plain calls."""
+
+    class MeanVy(obs.Observable):
+        name = "mean_vy"
+
+        def sample(self, state):
+            super().sample(state)
+            self._record(mean_vy=float(np.mean(state.velocities[:, 1])))
+
+    class Temperature(obs.GranularTemperature):
+        def sample(self, state):
+            super().sample(state)
+
+    assert not obs.driver.takes_shared(MeanVy, "sample")
+    assert not obs.driver.takes_shared(Temperature, "sample")
+    assert obs.driver.takes_shared(obs.GranularTemperature, "sample")
+    rng = np.random.default_rng(3)
+    states = [make_state(rng.uniform(0, 20, (30, 2)), rng.normal(size=(30, 2)),
+                         omegas=rng.normal(size=30), time=k) for k in range(8)]
+    scene = sheared_scene()
+    driven = [MeanVy(), Temperature(), obs.GranularTemperature()]
+    for o in driven:
+        o.start(scene, states[0])
+    replay = Replay(scene, [(gf.CollisionLog(), st) for st in states[1:]])
+    for _ in states[1:]:
+        obs.observe_interval(replay, driven, 1.0)
+    np.testing.assert_array_equal(driven[0].series()["mean_vy"],
+                                  [np.mean(st.velocities[:, 1]) for st in states[1:]])
+    for k, v in driven[2].series().items():
+        np.testing.assert_array_equal(driven[1].series()[k], v)
+
+
+def test_shared_slab_sums_serve_lower_powers_from_one_pass():
+    rng = np.random.default_rng(8)
+    st = make_state(rng.uniform(0, 20, (50, 2)), rng.normal(size=(50, 2)),
+                    omegas=rng.normal(size=50))
+    scene = sheared_scene()
+    shared = obs.shared.Shared(scene, state=st)
+    w = kinematics.relative_velocities(st, scene.boundary)
+    b = kinematics.slab_index(st.positions[:, 1], 20.0, 7)
+    two, four = shared.slab_sums(7, 2), shared.slab_sums(7, 4)
+    assert two["wx2"] is four["wx2"]                   # one computation
+    direct = kinematics.slab_sums(w, st.angular_velocities, b, 7, 2)
+    assert list(two) == list(direct)
+    for k in direct:
+        np.testing.assert_array_equal(two[k], direct[k])
+    np.testing.assert_allclose(four["om3"], np.bincount(b, st.angular_velocities ** 3, 7),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(four["n"], np.bincount(b, minlength=7))
+
+
+def test_density_counts_as_numpy_histogram_row_by_row():
+    rng = np.random.default_rng(5)
+    edges = np.linspace(-2.0, 2.0, 9)
+    values = rng.normal(size=(3, 200))
+    values[0, :9] = edges                              # on every edge, both ends included
+    values[1, :4] = [np.nan, np.inf, -np.inf, 7.0]     # not counted; 7 normalises only
+    d = obs.histogram.density(values, edges)
+    for row, got in zip(values, d):
+        finite = row[np.isfinite(row)]
+        counts, _ = np.histogram(finite, bins=edges)
+        np.testing.assert_array_equal(got, counts / (len(finite) * np.diff(edges)))
+        np.testing.assert_array_equal(obs.histogram.density(row, edges), got)
+
+
+def test_series_are_rebuilt_after_new_samples_and_are_copies():
+    rng = np.random.default_rng(2)
+    states = [make_state(rng.uniform(0, 20, (20, 2)), rng.normal(size=(20, 2)), time=k)
+              for k in range(5)]
+    o = feed(obs.GranularTemperature(), sheared_scene(), states[:3])
+    first = o.series()
+    first["slab_n"][:] = -1.0                          # a copy: the next call is intact
+    assert o.series()["slab_n"].sum() == 2 * 20
+    o.sample(states[3])
+    assert len(o.series()["slab_n"]) == 3
+
+
 def test_to_hdf5_writes_series_results_and_units(tmp_path):
     rng = np.random.default_rng(12)
     n = 40

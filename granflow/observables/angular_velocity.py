@@ -31,7 +31,8 @@ class MeanAngularVelocity(Observable):
 
     def sample(self, state):
         super().sample(state)
-        self._record(omega_mean=float(np.mean(state.angular_velocities)))
+        omega = np.asarray(state.angular_velocities, dtype=float)
+        self._record(omega_mean=float(omega.sum()) / len(omega))
 
     def result(self, cut="auto"):
         self._check_samples()

@@ -7,7 +7,9 @@ Sampling protocol (what a driver such as ``Simulation.run`` or ``observe`` does)
 2. For each interval k = 1, 2, ... of equal length ``duration``:
    ``collisions(log, duration)`` with the ``CollisionLog`` of that interval (only if
    ``needs`` is "log" or "both"), then ``sample(state)`` with the synchronised state
-   at its end (only if ``needs`` is "snapshots" or "both"), in this order.
+   at its end (only if ``needs`` is "snapshots" or "both"), in this order. A
+   ``collisions`` or ``sample`` with a keyword parameter ``shared`` also gets the
+   ``shared.Shared`` of that log or state (optional; ``driver``).
 
 To continue an interrupted run, ``state_dict()`` gives the accumulators as numpy arrays
 and ``restore(scene, data)`` (on a fresh observable with the same parameters) puts them
@@ -109,6 +111,7 @@ class Observable(abc.ABC):
         self.start_time = float(state.time)
         self.last_state = state
         self._series = defaultdict(list)
+        self._series_arrays = None
         self._histograms = defaultdict(list)
         self._times = []
         self._durations = []
@@ -254,11 +257,19 @@ class Observable(abc.ABC):
 
     def series(self):
         """dict key -> array of the per-sample values, first axis = sample (aligned,
-        trimmed to complete samples)."""
+        trimmed to complete samples); fresh copies, free to modify.
+
+        The arrays are built from the recorded lists once per set of list lengths
+        (series only grow, by ``_record``), not at every call.
+        """
         if not self.started:
             return {}
-        n = self.n_samples
-        return {k: np.asarray(v[:n], dtype=float) for k, v in self._series.items()}
+        lengths = tuple((k, len(v)) for k, v in self._series.items())
+        if self._series_arrays is None or self._series_arrays[0] != lengths:
+            n = self.n_samples
+            self._series_arrays = (lengths, {k: np.asarray(v[:n], dtype=float)
+                                             for k, v in self._series.items()})
+        return {k: v.copy() for k, v in self._series_arrays[1].items()}
 
     def times(self):
         """End time of each recorded sample (from the snapshots, else from the start
@@ -273,6 +284,8 @@ class Observable(abc.ABC):
     def resolve_cut(self, cut="auto", keys=None):
         """An integer cut: ``cut`` itself, or the largest MSER cut among the 1D series
         (or among ``keys``)."""
+        if not isinstance(cut, str):          # an integer: no series to look at
+            return statistics.resolve_cut(cut)
         s = self.series()
         chosen = [s[k] for k in (keys if keys is not None else s) if np.ndim(s[k]) == 1]
         return statistics.resolve_cut(cut, *chosen)

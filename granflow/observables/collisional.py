@@ -23,14 +23,20 @@ with P^c_yx the *y-separation times x-impulse* component. This exact identity is
 import numpy as np
 
 
-def collisional_stress(log, area, duration):
-    """(P_xx, P_xy, P_yx, P_yy) of the log's collisions per unit area and time."""
+def stress_products(log):
+    """r_a J_b of every collision: (4, collisions), rows ab = xx, xy, yx, yy."""
+    r, j = log.separation, log.impulse
+    return np.ascontiguousarray((r[:, [0, 0, 1, 1]] * j[:, [0, 1, 0, 1]]).T)
+
+
+def collisional_stress(log, area, duration, products=None):
+    """(P_xx, P_xy, P_yx, P_yy) of the log's collisions per unit area and time
+    (``products``: ``stress_products(log)``, if already at hand)."""
     if duration <= 0:
         raise ValueError(f"duration must be > 0, got {duration}")
-    r, j = log.separation, log.impulse
     f = 1.0 / (area * duration)
-    return (f * float(np.sum(r[:, 0] * j[:, 0])), f * float(np.sum(r[:, 0] * j[:, 1])),
-            f * float(np.sum(r[:, 1] * j[:, 0])), f * float(np.sum(r[:, 1] * j[:, 1])))
+    products = stress_products(log) if products is None else products
+    return tuple(f * float(s) for s in products.sum(axis=1))
 
 
 def collision_frequency(log, n, duration):
@@ -62,11 +68,17 @@ def heights_at_collisions(start, log, mass):
             f"the log starts at t = {log.time[0]:.9g}, before the start state "
             f"(t = {t0:.9g}): call collisions() for an interval before sample() of its end")
     ly = float(start.box[1])
-    bodies = np.concatenate([log.i, log.j])
-    tau = np.concatenate([log.time, log.time]) - t0
-    dv = np.concatenate([log.impulse[:, 1], -log.impulse[:, 1]]) / mass
-    order = np.lexsort((np.concatenate([np.arange(k), np.arange(k)]), bodies))
-    b, t, d = bodies[order], tau[order], dv[order]
+    # entry 2c: body i of collision c, entry 2c + 1: body j; sorted stably by body,
+    # each body's entries come in time order
+    bodies = np.empty(2 * k, dtype=np.int64)
+    bodies[0::2], bodies[1::2] = log.i, log.j
+    dv = np.empty(2 * k)
+    dv[0::2] = log.impulse[:, 1]
+    dv[1::2] = -log.impulse[:, 1]
+    order = np.argsort(bodies, kind="stable")
+    b = bodies[order]
+    t = (log.time - t0)[order // 2]
+    d = (dv / mass)[order]
     c1 = np.cumsum(d) - d                 # exclusive prefix sums over all entries ...
     c2 = np.cumsum(d * t) - d * t
     first = np.ones(len(b), dtype=bool)
@@ -78,4 +90,4 @@ def heights_at_collisions(start, log, mass):
     y = start.positions[b, 1] + start.velocities[b, 1] * t + t * c1 - c2
     out = np.empty(2 * k)
     out[order] = np.mod(y, ly)
-    return out[:k], out[k:]
+    return out[0::2], out[1::2]

@@ -8,7 +8,7 @@ it equals the shear work (``EnergyBalance``). The paper's scaled rates D' and D'
 import attrs
 
 from .base import DISSIPATION, Observable
-from .collisional import dissipation_rate
+from .shared import ensure
 
 
 @attrs.define(eq=False, slots=False)
@@ -21,6 +21,7 @@ class Dissipation(Observable):
     published = {"dissipation": "energy lost in collisions per area and time, Gamma"}
     renamed_series = {"Gamma": "dissipation"}
 
-    def collisions(self, log, duration):
+    def collisions(self, log, duration, shared=None):
         super().collisions(log, duration)
-        self._record(dissipation=dissipation_rate(log, self.area, duration))
+        shared = ensure(shared, self.scene, log=log, duration=duration)
+        self._record(dissipation=shared.dissipation_rate(self.area))

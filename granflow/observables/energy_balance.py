@@ -16,8 +16,7 @@ import attrs
 
 from ..statistics import function_of_means, mean_with_error
 from .base import DISSIPATION, Observable, nan_estimate
-from .collisional import collisional_stress, dissipation_rate
-from .kinematics import relative_velocities
+from .shared import ensure
 
 
 @attrs.define(eq=False, slots=False)
@@ -32,17 +31,18 @@ class EnergyBalance(Observable):
     units = {"shear_work": DISSIPATION, "dissipation": DISSIPATION,
              "shear_work_kinetic": DISSIPATION, "shear_work_collisional": DISSIPATION}
 
-    def sample(self, state):
+    def sample(self, state, shared=None):
         super().sample(state)
-        w = relative_velocities(state, self.scene.boundary)
+        w = ensure(shared, self.scene, state=state).relative_velocities()
         kxy = self.scene.shape.mass * float(w[:, 0] @ w[:, 1]) / self.area
         self._record(shear_work_kinetic=-self.scene.boundary.shear_rate * kxy)
 
-    def collisions(self, log, duration):
+    def collisions(self, log, duration, shared=None):
         super().collisions(log, duration)
-        _, _, yx, _ = collisional_stress(log, self.area, duration)
+        shared = ensure(shared, self.scene, log=log, duration=duration)
+        _, _, yx, _ = shared.collisional_stress(self.area)
         self._record(shear_work_collisional=-self.scene.boundary.shear_rate * yx,
-                     dissipation=dissipation_rate(log, self.area, duration))
+                     dissipation=shared.dissipation_rate(self.area))
 
     def result(self, cut="auto"):
         self._check_samples()

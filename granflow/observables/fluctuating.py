@@ -4,7 +4,8 @@ Temperatures, velocity distributions, the kinetic stress and the profiles need t
 peculiar velocity v' = w - c_b of ``kinematics``, whose default mean c_b (``mean="run"``,
 the paper's) is the run's mean velocity profile: known only once the run is over. So
 these observables record, per snapshot, the per-slab sums of powers of w and omega
-(``kinematics.slab_sums``; series ``slab_<key>``, samples x slabs) and form the
+(``kinematics.slab_sums``, computed once per snapshot for all of them by
+``shared.Shared``; series ``slab_<key>``, samples x slabs) and form the
 fluctuations when a result is asked for, with the means of the samples after the cut.
 
 The steady-state cut of such an observable is the largest MSER cut of its own 1D series
@@ -18,7 +19,8 @@ import attrs
 
 from .. import statistics
 from .base import Observable
-from .kinematics import check_mean, slab_sums, temperature_series
+from .kinematics import check_mean, temperature_series
+from .shared import ensure
 
 PREFIX = "slab_"
 
@@ -43,9 +45,11 @@ class SlabObservable(Observable):
 
     powers: ClassVar[int] = 2   # highest power of w and omega whose sums are recorded
 
-    def sample(self, state):
+    def sample(self, state, shared=None):
+        """Record the slab sums of ``state``; ``shared``: the snapshot's ``Shared``
+        (made here if not given)."""
         super().sample(state)
-        sums = slab_sums(state, self.scene.boundary, self.slabs, self.powers)
+        sums = ensure(shared, self.scene, state=state).slab_sums(self.slabs, self.powers)
         self._record(**{PREFIX + k: v for k, v in sums.items()})
 
     def unit(self, key):
@@ -69,6 +73,8 @@ class SlabObservable(Observable):
     def resolve_cut(self, cut="auto", keys=None):
         """``cut``, or the largest MSER cut of the 1D series and of the snapshot
         temperatures (module docstring)."""
+        if not isinstance(cut, str):          # an integer: no series to look at
+            return statistics.resolve_cut(cut)
         s = self.series()
         chosen = [s[k] for k in (keys if keys is not None else s) if s[k].ndim == 1]
         slab = self.slab_series()

@@ -5,6 +5,8 @@ the result is their mean after the steady-state cut, with the blocking error of 
 bin's time series (``granflow.statistics``).
 """
 
+import functools
+
 import attrs
 import numpy as np
 
@@ -54,6 +56,29 @@ class Histogram:
 
 
 def density(values, edges):
-    """Normalised histogram of ``values``: counts / (len(values) * bin width)."""
-    counts, _ = np.histogram(values, bins=edges)
-    return counts / (max(len(values), 1) * np.diff(edges))
+    """Normalised histogram of ``values`` (1D; of a 2D array, one per row, all in one
+    pass): counts / (finite values * bin width).
+
+    Bin k counts edges[k] <= v < edges[k + 1], the last bin also v = edges[-1] (the bins
+    of ``np.histogram``, so the same counts); values outside the edges count in the
+    normalisation only, non-finite ones not at all. ``edges`` increasing.
+    """
+    values = np.asarray(values, dtype=float)
+    rows = np.atleast_2d(values)
+    bins = len(edges) - 1
+    k = np.searchsorted(edges[:-1], rows, side="right") - 1   # edges[k] <= v
+    inside = (k >= 0) & (rows <= edges[-1])                    # (nan is not)
+    k += np.arange(0, len(rows) * bins, bins)[:, None]         # row r: bins r*bins ...
+    counts = np.bincount(k[inside], minlength=len(rows) * bins).reshape(len(rows), bins)
+    finite = np.maximum(np.isfinite(rows).sum(axis=1), 1)
+    out = counts / (finite[:, None] * (edges[1:] - edges[:-1]))
+    return out if values.ndim == 2 else out[0]
+
+
+@functools.cache
+def uniform_edges(low, high, bins):
+    """``bins`` + 1 equally spaced edges from ``low`` to ``high`` (``np.linspace``),
+    made once per set of arguments and read-only."""
+    edges = np.linspace(low, high, bins + 1)
+    edges.flags.writeable = False
+    return edges

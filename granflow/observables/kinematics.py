@@ -62,24 +62,27 @@ def relative_velocities(state, boundary):
     return w
 
 
-def slab_sums(state, boundary, slabs, powers=2):
+def slab_sums(w, omega, b, slabs, powers=2):
     """Per-slab sums of one snapshot: dict key -> array (slabs,).
 
-    ``n`` (bodies), ``wx1`` ... ``wxP`` and ``wy1`` ... ``wyP`` (sums of w_x^k, w_y^k,
-    k = 1 ... ``powers``), ``wxy`` (sum of w_x w_y), ``om1`` ... ``omP`` (sums of
-    omega^k).
+    ``w`` (n, 2): velocities relative to the imposed profile (``relative_velocities``);
+    ``omega`` (n,): angular velocities; ``b`` (n,): slab of each body (``slab_index``).
+    Keys: ``n`` (bodies), ``wxy`` (sum of w_x w_y), ``wx1`` ... ``wxP``, ``wy1`` ...
+    ``wyP`` and ``om1`` ... ``omP`` (sums of w_x^k, w_y^k, omega^k, k = 1 ... ``powers``),
+    in this order. All in one ``np.bincount`` (each sum over the bodies in their order,
+    as one ``np.bincount`` per key would add them; x^k is computed as x^(k-1) x).
     """
-    w = relative_velocities(state, boundary)
-    b = slab_index(state.positions[:, 1], state.box[1], slabs)
-    om = np.asarray(state.angular_velocities, dtype=float)
-    out = {"n": np.bincount(b, minlength=slabs).astype(float),
-           "wxy": np.bincount(b, weights=w[:, 0] * w[:, 1], minlength=slabs)}
-    for prefix, x in (("wx", w[:, 0]), ("wy", w[:, 1]), ("om", om)):
-        xk = np.ones_like(x)
-        for k in range(1, powers + 1):
-            xk = xk * x
-            out[f"{prefix}{k}"] = np.bincount(b, weights=xk, minlength=slabs)
-    return out
+    terms = np.empty((2 + 3 * powers, len(b)))              # one row per key
+    terms[0] = 1.0
+    terms[1] = w[:, 0] * w[:, 1]
+    xk = terms[2:].reshape(3, powers, -1)                   # [component, k - 1, body]
+    xk[:, 0] = w[:, 0], w[:, 1], omega
+    for k in range(1, powers):
+        np.multiply(xk[:, k - 1], xk[:, 0], out=xk[:, k])
+    rows = np.arange(0, len(terms) * slabs, slabs)[:, None]  # row r: bins r*slabs ...
+    sums = np.bincount((b + rows).ravel(), weights=terms.ravel(), minlength=rows.size * slabs)
+    keys = ["n", "wxy"] + [f"{p}{k}" for p in PREFIXES.values() for k in range(1, powers + 1)]
+    return dict(zip(keys, sums.reshape(len(terms), slabs)))
 
 
 def _centres(series, mean, cut, prefix):
@@ -150,7 +153,10 @@ def temperatures(state, scene, bins=10, mean="snapshot"):
     """(T_x, T_y, T_omega) of one snapshot alone (``mean`` "snapshot" or "imposed": a
     single snapshot has no run mean; "run" is taken as "imposed")."""
     mean = "imposed" if check_mean(mean) == "run" else mean
-    sums = {k: v[None, :] for k, v in slab_sums(state, scene.boundary, bins).items()}
+    sums = slab_sums(relative_velocities(state, scene.boundary),
+                     np.asarray(state.angular_velocities, dtype=float),
+                     slab_index(state.positions[:, 1], state.box[1], bins), bins)
+    sums = {k: v[None, :] for k, v in sums.items()}
     tx, ty, tw = temperature_series(sums, scene.shape, mean)
     return float(tx[0]), float(ty[0]), float(tw[0])
 

@@ -27,7 +27,7 @@ import attrs
 import numpy as np
 
 from .base import ANGLE, Observable
-from .histogram import Histogram, density
+from .histogram import Histogram, density, uniform_edges
 
 
 @attrs.define(eq=False, slots=False)
@@ -53,7 +53,7 @@ class OrientationalOrder(Observable):
 
     @property
     def edges(self):
-        return np.linspace(-0.5 * math.pi, 0.5 * math.pi, self.bins + 1)
+        return uniform_edges(-0.5 * math.pi, 0.5 * math.pi, self.bins)
 
     def applies_to(self, scene):
         """Only bodies with an orientation (``Shape.oriented``)."""
@@ -62,8 +62,8 @@ class OrientationalOrder(Observable):
     def sample(self, state):
         super().sample(state)
         th = np.asarray(state.angles, dtype=float)
-        qxx = float(np.mean(np.cos(2.0 * th)))
-        qxy = float(np.mean(np.sin(2.0 * th)))
+        qxx = float(np.cos(2.0 * th).sum()) / len(th)       # the means over bodies
+        qxy = float(np.sin(2.0 * th).sum()) / len(th)
         self._record(Q_xx=qxx, Q_xy=qxy, S_snapshot=math.hypot(qxx, qxy),
                      theta_p_snapshot=0.5 * math.atan2(qxy, qxx))
         wrapped = np.mod(th + 0.5 * math.pi, math.pi) - 0.5 * math.pi

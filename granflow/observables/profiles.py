@@ -34,6 +34,7 @@ from .base import ANGULAR_VELOCITY, LENGTH, STRESS, TEMPERATURE, VELOCITY
 from .collisional import heights_at_collisions
 from .fluctuating import SlabObservable
 from .kinematics import fluctuation_sums, slab_index
+from .shared import ensure
 
 STRESS_COMPONENTS = ("xx", "xy", "yx", "yy")
 
@@ -63,31 +64,33 @@ class Profiles(SlabObservable):
     def slab_area(self):
         return self.area / self.slabs
 
-    def sample(self, state):
-        super().sample(state)
-        b = slab_index(state.positions[:, 1], state.box[1], self.slabs)
-        self._record(vx=np.bincount(b, weights=state.velocities[:, 0],
-                                    minlength=self.slabs))
+    def sample(self, state, shared=None):
+        shared = ensure(shared, self.scene, state=state)
+        super().sample(state, shared)
+        self._record(vx=np.bincount(shared.slab_index(self.slabs),
+                                    weights=state.velocities[:, 0], minlength=self.slabs))
 
-    def collisions(self, log, duration):
+    def collisions(self, log, duration, shared=None):
+        """Record c_ab per slab: f (sum over the collisions with body i in the slab of
+        r_a J_b + the same sum for body j), f = 1 / (2 A_b t)."""
         super().collisions(log, duration)
         nb = self.slabs
         yi, yj = heights_at_collisions(self.last_state, log, self.scene.shape.mass)
-        bi = slab_index(yi, self.box[1], nb)
-        bj = slab_index(yj, self.box[1], nb)
         f = 0.5 / (self.slab_area * duration)
-        r, jm = log.separation, log.impulse
-        comps = {"xx": r[:, 0] * jm[:, 0], "xy": r[:, 0] * jm[:, 1],
-                 "yx": r[:, 1] * jm[:, 0], "yy": r[:, 1] * jm[:, 1]}
-        self._record(**{f"c{k}": f * (np.bincount(bi, weights=x, minlength=nb)
-                                      + np.bincount(bj, weights=x, minlength=nb))
-                        for k, x in comps.items()})
+        shared = ensure(shared, self.scene, log=log, duration=duration)
+        products = shared.stress_products().ravel()   # rows: STRESS_COMPONENTS
+        rows = nb * np.arange(len(STRESS_COMPONENTS))[:, None]
+        per_slab = [np.bincount((slab_index(y, self.box[1], nb) + rows).ravel(),
+                                weights=products, minlength=rows.size * nb).reshape(-1, nb)
+                    for y in (yi, yj)]
+        total = f * (per_slab[0] + per_slab[1])
+        self._record(**{f"c{k}": total[row] for row, k in enumerate(STRESS_COMPONENTS)})
 
     def resolve_cut(self, cut="auto", keys=None):
         """``cut``, or the largest MSER cut of the snapshot temperatures and the
         collisional pressure."""
         s = self.series()
-        if not s:
+        if not s or not isinstance(cut, str):
             return statistics.resolve_cut(cut)
         pressure = (s["cxx"] + s["cyy"]).sum(axis=1)
         return max(super().resolve_cut(cut, keys=[]), statistics.resolve_cut(cut, pressure))

@@ -29,10 +29,11 @@ import math
 import attrs
 
 from ..statistics import function_of_means as fm
-from .collisional import collision_frequency, collisional_stress
+from .collisional import collision_frequency
 from .fluctuating import SlabObservable
 from .kinematics import (kinetic_stress_series, restitution, temperature_series,
                          total_temperature)
+from .shared import ensure
 
 KEYS = ("T_phi2_1me2", "nu_over_phi_sqrtT", "p_over_T", "p_over_nu_sqrtT",
         "sxy_over_p_sqrt_1me2", "D_prime", "D_double_prime")
@@ -53,9 +54,10 @@ class PaperRatios(SlabObservable):
                  "D_double_prime": "sxy gamma / ((1 - e^2) phi nu T)"}
     needs = "both"
 
-    def collisions(self, log, duration):
+    def collisions(self, log, duration, shared=None):
         super().collisions(log, duration)
-        xx, xy, yx, yy = collisional_stress(log, self.area, duration)
+        shared = ensure(shared, self.scene, log=log, duration=duration)
+        xx, xy, yx, yy = shared.collisional_stress(self.area)
         self._record(nu=collision_frequency(log, self.n, duration),
                      col_xx=xx, col_xy=xy, col_yx=yx, col_yy=yy)
 

@@ -25,9 +25,9 @@ import attrs
 
 from ..statistics import function_of_means, mean_with_error
 from .base import STRESS
-from .collisional import collisional_stress
 from .fluctuating import SlabObservable
 from .kinematics import kinetic_stress_series
+from .shared import ensure
 
 COMPONENTS = ("xx", "xy", "yx", "yy")
 
@@ -61,9 +61,10 @@ class Stress(SlabObservable):
             return super().unit(key)
         return "1" if key in ("sxy_over_p", "N1_over_p", "antisymmetry") else STRESS
 
-    def collisions(self, log, duration):
+    def collisions(self, log, duration, shared=None):
         super().collisions(log, duration)
-        xx, xy, yx, yy = collisional_stress(log, self.area, duration)
+        shared = ensure(shared, self.scene, log=log, duration=duration)
+        xx, xy, yx, yy = shared.collisional_stress(self.area)
         self._record(col_xx=xx, col_xy=xy, col_yx=yx, col_yy=yy)
 
     def result(self, cut="auto"):

@@ -27,8 +27,9 @@ import numpy as np
 
 from ..statistics import function_of_means
 from .fluctuating import PREFIX, SlabObservable
-from .histogram import Histogram, density
-from .kinematics import PREFIXES, central_sums, relative_velocities, slab_index
+from .histogram import Histogram, density, uniform_edges
+from .kinematics import PREFIXES, central_sums
+from .shared import ensure
 
 COMPONENTS = ("x", "y", "w")
 
@@ -60,7 +61,7 @@ class VelocityDistribution(SlabObservable):
 
     @property
     def edges(self):
-        return np.linspace(-self.extent, self.extent, self.bins + 1)
+        return uniform_edges(-self.extent, self.extent, self.bins)
 
     @property
     def components(self):
@@ -70,32 +71,43 @@ class VelocityDistribution(SlabObservable):
         super().start(scene, state)
         self._running = None
 
-    def sample(self, state):
-        super().sample(state)
-        running = self._running_sums()
-        b = slab_index(state.positions[:, 1], state.box[1], self.slabs)
-        w = relative_velocities(state, self.scene.boundary)
-        values = {"x": w[:, 0], "y": w[:, 1],
-                  "w": np.asarray(state.angular_velocities, dtype=float)}
-        for c in self.components:
-            x = values[c]
-            if self.mean == "snapshot":
-                if c == "w":
-                    x = x - x.mean()
-                else:
-                    n = np.bincount(b, minlength=self.slabs)
-                    s = np.bincount(b, weights=x, minlength=self.slabs)
-                    x = x - (s / np.maximum(n, 1))[b]
-            elif c == "w" or self.mean == "run":
-                n, s = running["n"], running[f"{PREFIXES[c]}1"]
-                if c == "w":
-                    x = x - s.sum() / max(n.sum(), 1.0)
-                else:
-                    x = x - np.where(n > 0, s / np.maximum(n, 1.0), 0.0)[b]
-            m2 = float(np.mean(x * x))
-            scaled = x / np.sqrt(m2) if m2 > 0 else np.full_like(x, np.nan)
-            self._record_histogram(f"f_{c}", density(scaled[np.isfinite(scaled)],
-                                                     self.edges))
+    def sample(self, state, shared=None):
+        """Record the slab sums and, per component, the density of v' / sqrt(m_2) of
+        this snapshot (module docstring)."""
+        shared = ensure(shared, self.scene, state=state)
+        super().sample(state, shared)
+        w = shared.relative_velocities()
+        comps = self.components
+        x = np.array([w[:, 0], w[:, 1], state.angular_velocities][:len(comps)], dtype=float)
+        x -= self._centres(shared, comps)
+        m2 = np.mean(x * x, axis=1)
+        root = np.sqrt(m2)
+        root[~(m2 > 0)] = np.nan      # no spread: no distribution
+        for c, d in zip(comps, density(x / root[:, None], self.edges)):
+            self._record_histogram(f"f_{c}", d)
+
+    def _centres(self, shared, comps):
+        """The mean c removed from each component in this snapshot, (components, n):
+        per slab for v_x, v_y (each snapshot's slab means, the running run means, or 0
+        for ``mean="imposed"``), one value for omega (the snapshot's mean for
+        ``mean="snapshot"``, else the running mean)."""
+        b = shared.slab_index(self.slabs)
+        if self.mean == "snapshot":
+            sums = shared.slab_sums(self.slabs, self.powers)
+            n = np.maximum(sums["n"], 1.0)
+            slab = [sums["wx1"] / n, sums["wy1"] / n]
+            omega = np.asarray(shared.state.angular_velocities, dtype=float)
+            spin = omega.sum() / len(omega)                    # their mean
+        else:
+            running = self._running_sums()
+            n = running["n"]
+            spin = running["om1"].sum() / max(n.sum(), 1.0)
+            if self.mean == "imposed":
+                slab = [np.zeros(self.slabs)] * 2
+            else:
+                slab = [np.where(n > 0, running[k] / np.maximum(n, 1.0), 0.0)
+                        for k in ("wx1", "wy1")]
+        return np.array([slab[0][b], slab[1][b], np.full(len(b), spin)][:len(comps)])
 
     def _running_sums(self):
         """Sums of n, w_x, w_y, omega per slab over the snapshots so far (kept as they
