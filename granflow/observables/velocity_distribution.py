@@ -70,6 +70,7 @@ class VelocityDistribution(SlabObservable):
     def start(self, scene, state):
         super().start(scene, state)
         self._running = None
+        self._sampled = self.components   # the scene's, read once (not at every sample)
 
     def sample(self, state, shared=None):
         """Record the slab sums and, per component, the density of v' / sqrt(m_2) of
@@ -77,37 +78,34 @@ class VelocityDistribution(SlabObservable):
         shared = ensure(shared, self.scene, state=state)
         super().sample(state, shared)
         w = shared.relative_velocities()
-        comps = self.components
+        comps = self._sampled
         x = np.array([w[:, 0], w[:, 1], state.angular_velocities][:len(comps)], dtype=float)
-        x -= self._centres(shared, comps)
+        slab_means, spin = self._centres(shared)
+        x[:2] -= slab_means[:, shared.slab_index(self.slabs)]
+        x[2:] -= spin
         m2 = np.mean(x * x, axis=1)
         root = np.sqrt(m2)
         root[~(m2 > 0)] = np.nan      # no spread: no distribution
         for c, d in zip(comps, density(x / root[:, None], self.edges)):
             self._record_histogram(f"f_{c}", d)
 
-    def _centres(self, shared, comps):
-        """The mean c removed from each component in this snapshot, (components, n):
-        per slab for v_x, v_y (each snapshot's slab means, the running run means, or 0
-        for ``mean="imposed"``), one value for omega (the snapshot's mean for
-        ``mean="snapshot"``, else the running mean)."""
-        b = shared.slab_index(self.slabs)
+    def _centres(self, shared):
+        """The means removed in this snapshot: ((2, slabs) per-slab means of w_x, w_y,
+        the mean of omega). Per slab: each snapshot's slab means, the running run means,
+        or 0 for ``mean="imposed"``; omega: the snapshot's mean for ``mean="snapshot"``,
+        else the running mean."""
         if self.mean == "snapshot":
             sums = shared.slab_sums(self.slabs, self.powers)
-            n = np.maximum(sums["n"], 1.0)
-            slab = [sums["wx1"] / n, sums["wy1"] / n]
             omega = np.asarray(shared.state.angular_velocities, dtype=float)
-            spin = omega.sum() / len(omega)                    # their mean
-        else:
-            running = self._running_sums()
-            n = running["n"]
-            spin = running["om1"].sum() / max(n.sum(), 1.0)
-            if self.mean == "imposed":
-                slab = [np.zeros(self.slabs)] * 2
-            else:
-                slab = [np.where(n > 0, running[k] / np.maximum(n, 1.0), 0.0)
-                        for k in ("wx1", "wy1")]
-        return np.array([slab[0][b], slab[1][b], np.full(len(b), spin)][:len(comps)])
+            return (np.array([sums["wx1"], sums["wy1"]]) / np.maximum(sums["n"], 1.0),
+                    omega.sum() / len(omega))
+        running = self._running_sums()
+        n = running["n"]
+        spin = running["om1"].sum() / max(n.sum(), 1.0)
+        if self.mean == "imposed":
+            return np.zeros((2, self.slabs)), spin
+        means = np.array([running["wx1"], running["wy1"]]) / np.maximum(n, 1.0)
+        return np.where(n > 0, means, 0.0), spin
 
     def _running_sums(self):
         """Sums of n, w_x, w_y, omega per slab over the snapshots so far (kept as they
