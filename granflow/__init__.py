@@ -22,7 +22,9 @@ from .simulation import Simulation
 from .state import State
 from .study import Study, StudyResults, load_study
 from .figures import paper_figures
-from . import equilibration, figures, io, observables, plots, statistics, testing
+from .reproduction import paper_checks
+from . import (equilibration, figures, io, observables, plots, reproduction, statistics,
+               testing)
 
 from ._version import __version__
 
@@ -32,6 +34,7 @@ __all__ = [
     "NormalRestitution", "NoSteadyStateWarning", "OverlapError", "ParameterError",
     "Periodic", "Results", "Retrospective", "RunFileError", "Scene", "Shape",
     "Simulation", "State", "Study", "StudyResults", "TCModel", "equilibration", "figures",
-    "initial_state", "io", "load", "load_study", "observables", "paper_figures", "plots",
-    "register", "resume", "statistics", "testing", "time_to_contact",
+    "initial_state", "io", "load", "load_study", "observables", "paper_checks",
+    "paper_figures", "plots", "register", "reproduction", "resume", "statistics",
+    "testing", "time_to_contact",
 ]

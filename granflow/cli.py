@@ -14,7 +14,8 @@ granflow study run FILE --out DIR [--workers K | --scheduler ADDRESS]: run a stu
     grid of scenes x seeds, granflow.study) on a local pool or a dask cluster, or what
     is missing of it; granflow study status DIR: its runs done, incomplete, failed;
     granflow study summary DIR [--csv PATH] [--json]: its table; granflow study figures
-    DIR -o OUTDIR: the paper's figures 3-16, fits.csv and grid.csv (granflow.figures).
+    DIR -o OUTDIR: the paper's figures 3-16, fits.csv and grid.csv (granflow.figures),
+    checks.md and cost.png (granflow.reproduction).
     These exit with 1 if a run of the study failed (listed on stderr).
 --plugin MODULE (any command, repeatable) imports a plugin module first.
 
@@ -39,6 +40,7 @@ from .boundaries import Periodic
 from .codegen import cache_dir
 from .errors import GranflowError, ParameterError
 from .figures import paper_figures
+from .reproduction import write_reproduction
 from .initial import initial_state
 from .integrators.event_driven import PREFETCH_MIN_BODIES, loop_for
 from .io import load
@@ -49,7 +51,7 @@ from .rules import NormalRestitution
 from .run import CHECKPOINT_EVERY, RunSettings, check_new_file
 from .scene import Scene
 from .simulation import Simulation
-from .study import Study, connect, load_study, study_status
+from .study import RUNNING_WINDOW, Study, connect, load_study, study_status
 from .testing import find_overlaps
 
 EXIT_FAILED_RUNS = 1             # a study with failed runs
@@ -382,7 +384,10 @@ def _study_status(args):
     groups, errors = study_status(args.dir)
     total = sum(len(v) for v in groups.values())
     print(f"study {args.dir}: {total} runs")
-    for status, what in (("done", "done"), ("incomplete", "running or incomplete"),
+    for status, what in (("done", "done"), ("running", "running (written in the last "
+                                                   f"{RUNNING_WINDOW:g} s)"),
+                         ("incomplete", "incomplete (interrupted; study run continues "
+                                        "them)"),
                          ("missing", "not started"), ("unreadable", "unreadable (moved "
                                                       "aside and rerun by study run)"),
                          ("failed", "failed")):
@@ -415,6 +420,7 @@ def _study_summary(args):
 def _study_figures(args):
     results = load_study(args.dir)
     paper_figures(results, args.output)
+    write_reproduction(results, args.output)
     return _failures(results.failed)
 
 
@@ -530,8 +536,10 @@ def _study_parsers(sub):
     fg = gsub.add_parser("figures", help="the paper's figures 3-16 and fits of S",
                          description="Write the paper's figures fig03.png ... fig16.png "
                                      "(what the study has of each), fits.csv (the power "
-                                     "laws of S, eqs. 3.2 and 3.4) and grid.csv (the "
-                                     "table) into OUTDIR, saying what each figure lacks "
+                                     "laws of S, eqs. 3.2 and 3.4), grid.csv (the "
+                                     "table), checks.md (the paper's statements beside "
+                                     "the study's numbers) and cost.png (CPU seconds per "
+                                     "scene) into OUTDIR, saying what each figure lacks "
                                      "(docs/studies.md).")
     fg.add_argument("dir", help="the study's folder (study run --out)")
     fg.add_argument("-o", "--output", required=True, metavar="OUTDIR",

@@ -63,6 +63,8 @@ NAME_PARTS = (("area_fraction", "phi"), ("aspect", "ld"), ("restitution", "e"),
               ("contact_time", "tc"), ("n", "n"), ("shear_rate", "rate"))
 #: times a run lost with its pool's worker process is run again in a new pool
 POOL_RETRIES = 2
+#: seconds since its last write within which an unfinished run counts as running
+RUNNING_WINDOW = 3 * CHECKPOINT_EVERY
 #: seeds from which a scene's standard errors come from their spread (StudyResults)
 SEEDS_FOR_SPREAD = 4
 #: statuses of a run in the index
@@ -772,9 +774,12 @@ def _check_same_study(out, index, study):
 
 
 # -- results --------------------------------------------------------------------------
-def run_status(out, entry):
-    """"done", "failed", "incomplete" (its run file is there, unfinished: running now
-    or interrupted) or "missing" (not started) for one run of the index."""
+def run_status(out, entry, now=None):
+    """"done", "failed", "running" (its run file is unfinished and was written in the
+    last ``RUNNING_WINDOW`` seconds: a run checkpoints every ``CHECKPOINT_EVERY``),
+    "incomplete" (unfinished and older: interrupted, continued by the next ``study
+    run``), "unreadable" or "missing" (not started) for one run of the index; ``now``
+    is the time the files' ages are measured from (default: now)."""
     path = os.path.join(out, entry["file"])
     if os.path.exists(path):
         try:
@@ -784,10 +789,13 @@ def run_status(out, entry):
             return "failed" if entry.get("status") == "failed" else "unreadable"
     if entry.get("status") == "failed":
         return "failed"
-    return "incomplete" if os.path.exists(path) else "missing"
+    if not os.path.exists(path):
+        return "missing"
+    age = (time.time() if now is None else now) - os.path.getmtime(path)
+    return "running" if age < RUNNING_WINDOW else "incomplete"
 
 
-def study_status(out):
+def study_status(out, now=None):
     """status -> list of file names of the study in ``out`` (see ``run_status``), and
     file name -> error message of the failed runs."""
     out = os.path.abspath(os.fspath(out))
@@ -795,7 +803,7 @@ def study_status(out):
     groups = {}
     for name in index["order"]:
         entry = index["entries"][name]
-        groups.setdefault(run_status(out, entry), []).append(name)
+        groups.setdefault(run_status(out, entry, now), []).append(name)
     errors = {n: e.get("error") for n, e in index["entries"].items()
               if n in groups.get("failed", [])}
     return groups, errors

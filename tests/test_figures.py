@@ -166,6 +166,11 @@ def test_study_figures_of_the_quick_study(studies, tmp_path, capsys):
     assert image(out / "fig07.png")[1] > 1.8 * image(out / "fig04.png")[1]  # (a), (b)
     for name in ("fig03", "fig08"):
         assert f"{name}.png not written" in text and not (out / f"{name}.png").exists()
+    # granflow.reproduction: the paper's statements beside the study's numbers, the cost
+    assert f"wrote {out / 'checks.md'}" in text and image(out / "cost.png")[1] > 400
+    checks = (out / "checks.md").read_text()
+    assert "| 3.4 | p / (nu T^(1/2)) varies in a narrow range" in checks
+    assert "| T | 8 |" in checks                  # 8 scenes of two seeds compared
     assert "fig03(a): no run files of L/D 1, e 0.8, phi 0.1" in text
     assert "fig07(a): L/D 0.25, phi 0.1: no scenes e 0.95, 0.9, 0.8, 0.7, 0.6" in text
     assert "fig07(a): L/D 1, phi 0.3: missing e 0.95, 0.8, 0.6" in text

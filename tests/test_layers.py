@@ -31,7 +31,8 @@ LAYERS = [
     ("simulation", ["granflow.simulation", "granflow.initial", "granflow.resume"]),
     ("tools", ["granflow.testing", "granflow.config", "granflow.plots"]),
     ("studies", ["granflow.study",        # runs of Simulation, scenes of config
-                 "granflow.figures"]),    # the paper's figures of a study
+                 "granflow.figures",      # the paper's figures of a study
+                 "granflow.reproduction"]),  # the paper's statements checked
     ("public API", ["granflow"]),         # granflow/__init__.py
     ("benchmarks", ["granflow.bench"]),   # users of the public API
     ("command line", ["granflow.cli"]),

@@ -301,7 +301,10 @@ def test_an_interrupted_run_is_continued(done, tmp_path, monkeypatch, capfd):
     stopped = gf.load(out / name)
     assert stopped.info["phase"] == "measure" and stopped.info["samples"] == 5
     groups, _ = study_module.study_status(out)
-    assert groups["incomplete"] == [name]
+    assert groups["running"] == [name]            # written just now
+    later = time.time() + study_module.RUNNING_WINDOW
+    groups, _ = study_module.study_status(out, now=later)
+    assert groups["incomplete"] == [name]         # not written for a while: interrupted
     capfd.readouterr()
     again = small_study().run(out, workers=2, progress=False)
     assert capfd.readouterr().err == ""          # progress=False: quiet
