@@ -97,6 +97,20 @@ def _ratio(a, b):
     return r, abs(r) * math.hypot(a[1] / a[0], b[1] / b[0])
 
 
+def _ratios(table, key, top, bottom):
+    """[(row, (ratio, error))] of ``key`` between the rows at ``top`` and the row that
+    differs from each only in the scene keys ``bottom`` (e.g. the same L/D and e at
+    another phi)."""
+    out = []
+    for row, a in _points(table, key, **top):
+        keys = {"aspect": aspect_of(row), "area_fraction": row["area_fraction"],
+                "restitution": row["restitution"]}
+        b = _points(table, key, **(keys | bottom))
+        if b:
+            out.append((row, _ratio(a, b[0][1])))
+    return out
+
+
 def _dumbbells(table):
     return Table([r for r in table.rows if aspect_of(r) > 0], table.runs, lambda _: None)
 
@@ -243,20 +257,16 @@ def _check_gaussian(table):
     k_lo, k_hi = _extreme(kurt, False), _extreme(kurt, True)
     return Check("3.3", "the velocity distributions (v_x, v_y, omega) are Gaussian to a "
                  "very good approximation: no skewness or flatness",
-                 f"largest skewness in magnitude {s:.3f}; excess kurtosis from {_pm(k_lo[1])} "
-                 f"({_where(k_lo[0])}) to {_pm(k_hi[1])} ({_where(k_hi[0])})",
+                 f"largest skewness in magnitude {s:.3f}; excess kurtosis from "
+                 f"{_pm(k_lo[1])} ({_where(k_lo[0])}) to {_pm(k_hi[1])} "
+                 f"({_where(k_hi[0])})",
                  "skewness and excess kurtosis within -0.2 ... 0.2 and -0.5 ... 0.5 "
                  "everywhere (a Gaussian has 0 and 0)",
                  s < 0.2 and max(abs(k_lo[1][0]), abs(k_hi[1][0])) < 0.5)
 
 
 def _check_frequency_range(table):
-    ratios = []
-    for row, hi in _points(table, "nu", area_fraction=0.7):
-        lo = _points(table, "nu", aspect=aspect_of(row), area_fraction=0.1,
-                     restitution=row["restitution"])
-        if lo:
-            ratios.append((row, _ratio(hi, lo[0][1])))
+    ratios = _ratios(table, "nu", {"area_fraction": 0.7}, {"area_fraction": 0.1})
     if not ratios:
         return None
     return Check("3.4", "the collision frequency grows by about two orders of magnitude "
@@ -266,12 +276,7 @@ def _check_frequency_range(table):
 
 
 def _check_frequency_aspect(table):
-    ratios = []
-    for row, hi in _points(table, "nu", aspect=1.0, area_fraction=0.7):
-        lo = _points(table, "nu", aspect=0.0, area_fraction=0.7,
-                     restitution=row["restitution"])
-        if lo:
-            ratios.append((row, _ratio(hi, lo[0][1])))
+    ratios = _ratios(table, "nu", {"aspect": 1.0, "area_fraction": 0.7}, {"aspect": 0.0})
     if not ratios:
         return None
     return Check("4.2", "the collision frequency increases with L/D, by at most about a "
@@ -398,12 +403,7 @@ def _check_spin(table):
 
 
 def _check_temperature_aspect(table):
-    ratios = []
-    for row, t1 in _points(table, "T", aspect=1.0):
-        t0 = _points(table, "T", aspect=0.25, area_fraction=row["area_fraction"],
-                     restitution=row["restitution"])
-        if t0:
-            ratios.append((row, _ratio(t1, t0[0][1])))
+    ratios = _ratios(table, "T", {"aspect": 1.0}, {"aspect": 0.25})
     if not ratios:
         return None
     return Check("3.2, 4.1", "the granular temperature varies only slightly with L/D: "
