@@ -10,6 +10,9 @@ granflow summary run.h5 [--json]: what the file holds (scene, status) and every 
 granflow snapshot run.h5 -o snap.png: the bodies, to scale, with their images.
 granflow profiles run.h5 -o prof.png: profiles across the channel (figure 3).
 granflow bench: speed benchmarks (granflow bench --help).
+granflow plugins [--json]: every known component (built-in, installed, imported with
+    --plugin) with its kind, package and version; entry points that fail to load are
+    listed with the reason.
 granflow study run FILE --out DIR [--workers K | --scheduler ADDRESS]: run a study (a
     grid of scenes x seeds, granflow.study) on a local pool or a dask cluster, or what
     is missing of it; granflow study status DIR: its runs done, incomplete, failed;
@@ -34,7 +37,7 @@ import sys
 import time
 import warnings
 
-from . import config, plots
+from . import config, plots, registry
 from .bench import add_arguments as add_bench_arguments, main as bench_main
 from .boundaries import Periodic
 from .codegen import cache_dir
@@ -81,8 +84,12 @@ def _run_arguments(p):
                    help="scene TOML file with the keys of these flags (docs/scene.toml); "
                         "flags given here override it")
     for key in config.RUN_KEYS:
-        p.add_argument(key.flag, type=key.kind, metavar=key.metavar, choices=key.choices,
+        p.add_argument(key.flag, type=key.kind, metavar=key.metavar,
                        help=f"{key.help} (default {key.shown_default()})")
+    for kind in config.COMPONENT_KEYS:
+        p.add_argument(f"--{kind}-param", action="append", default=[], metavar="KEY=VALUE",
+                       help=f"a parameter of the {kind} named by --{kind} (VALUE as in "
+                            "TOML: 2, 0.5, [1, 2], {type = \"X\"}; else text); repeatable")
     p.add_argument("--resume", action="store_true",
                    help="continue the run in the --out file (or finish a killed one)")
     p.add_argument("--no-progress", action="store_true",
@@ -90,9 +97,19 @@ def _run_arguments(p):
 
 
 def _given(args):
-    """The run keys given as flags."""
-    return {key.name: getattr(args, key.name) for key in config.RUN_KEYS
-            if getattr(args, key.name) is not None}
+    """The run keys given as flags; a component named with parameters (``--shape NAME
+    --shape-param KEY=VALUE``) as ``{"type": NAME, **parameters}``."""
+    given = {key.name: getattr(args, key.name) for key in config.RUN_KEYS
+             if getattr(args, key.name) is not None}
+    for kind in config.COMPONENT_KEYS:
+        texts = getattr(args, f"{kind}_param")
+        if texts and kind not in given:
+            raise ParameterError(f"--{kind}-param needs --{kind} NAME: the {kind} whose "
+                                 f"parameters these are (a scene file's [{kind}] table "
+                                 f"is replaced by --{kind}, not completed)")
+        if texts:
+            given[kind] = {"type": given[kind], **config.parse_params(kind, texts)}
+    return given
 
 
 def _check_out(path):
@@ -438,8 +455,33 @@ def _study_table(results):
         print()
 
 
+def _plugins(args):
+    """List every known component (``registry.components()`` and the aliases of
+    ``config.ALIASES``): one aligned line each, kind, name, package, version and what
+    it is (its class, the alias it is, or why its entry point failed to load)."""
+    rows = registry.components() + config.aliases()
+    rows.sort(key=lambda r: (r["kind"] is None, registry.KINDS.index(r["kind"])
+                             if r["kind"] else 0, r["name"].lower(), r["name"]))
+    if args.json:
+        print(json.dumps(rows))
+        return 0
+    table = [("KIND", "NAME", "PACKAGE", "VERSION", "WHAT")]
+    for r in rows:
+        what = (f"failed to load (entry point {r['cls']}): {r['error']}" if r["error"]
+                else r["note"] or r["cls"])
+        table.append((r["kind"] or "failed", r["name"], r["package"], r["version"], what))
+    widths = [max(len(row[k]) for row in table) for k in range(4)]
+    for row in table:
+        print("  ".join(cell.ljust(w) for cell, w in zip(row, widths)) + "  " + row[4])
+    failed = sum(r["error"] is not None for r in rows)
+    if failed:
+        print(f"\n{failed} entry point(s) of the group {registry.ENTRY_POINT_GROUP} failed "
+              "to load; the other components work")
+    return 0
+
+
 COMMANDS = {"run": _run, "summary": _summary, "snapshot": _plot, "profiles": _plot,
-            "bench": _bench, "study": None}
+            "bench": _bench, "plugins": _plugins, "study": None}
 STUDY_COMMANDS = {"run": _study_run, "status": _study_status, "summary": _study_summary,
                   "figures": _study_figures}
 
@@ -484,6 +526,17 @@ def _parser():
         p.add_argument("-o", "--output", default=f"{name}.png",
                        help=f"image file; its suffix sets the format (default {name}.png)")
         subs.append(p)
+    pl = sub.add_parser("plugins", help="every known shape, rule, boundary, observable "
+                                         "and integrator, with its package",
+                        description="List every component granflow knows, built-in or "
+                                    "installed (entry points of the group "
+                                    f"{registry.ENTRY_POINT_GROUP}) or imported with "
+                                    "--plugin, and the aliases scene files may use: "
+                                    "kind, name, package, version, class. An entry "
+                                    "point that fails to load is listed with its reason.")
+    pl.add_argument("--json", action="store_true", help="one JSON list of rows instead "
+                                                        "of text")
+    subs.append(pl)
     b = sub.add_parser("bench", help="speed and accuracy benchmarks",
                        description="Speed and accuracy benchmarks of the engine.")
     add_bench_arguments(b)

@@ -6,26 +6,57 @@ scene file (``read_toml``, ``merged``) and ``docs/scene.toml`` (``scene_toml()``
 checked by the tests) all come from it. The defaults are the built-in scene: 216
 dumbbells L/D 1 at area fraction 0.5, e 0.8, Lees-Edwards shear rate 1.
 
+The components can also be named: ``shape``, ``rule`` and ``boundary`` take a
+registered type name (case-insensitive, ``granflow.registry.find``; the aliases
+``dumbbell`` and ``disk`` of ``ALIASES`` first) or, in a scene file, a table
+``[shape]`` with ``type = NAME`` and the component's parameters (on the command line
+``--shape NAME --shape-param KEY=VALUE``). ``component`` builds one; the shortcut keys
+(``aspect`` for the dumbbell, ``restitution`` and ``contact_time`` for the default
+rule, ``shear_rate`` for the default box) cannot be combined with a named component
+they do not belong to (``merged`` says which key to move where).
+
 ``describe`` turns a scene into the one line the command line prints, and
 ``memory_needed`` estimates the memory a new run takes, so that ``granflow run`` can
 refuse a run that would not fit before it allocates anything.
 """
 
+import inspect
 import math
 import os
+import re
 import textwrap
 import tomllib
 
 import attrs
 
 from .boundaries import LeesEdwards, Periodic
-from .errors import ParameterError
+from .errors import GranflowError, ParameterError
+from .integrators import EventDriven, Retrospective
 from .integrators.event_driven import cell_capacity, cell_geometry
+from .registry import find, package_of, rebuild, register
 from .rules import NormalRestitution, TCModel
 from .scene import Scene
 from .shapes import Disk, FusedDisks
 
-SHAPES = ("dumbbell", "disk")
+# granflow.integrators' base class names no component_kind, so its package does not
+# register them: they are registered here, for ``granflow plugins`` to list
+for _cls in (EventDriven, Retrospective):
+    register(_cls, kind="integrator")
+
+
+def dumbbell(aspect=1.0, diameter=1.0, mass=1.0):
+    """The shape alias ``dumbbell``: ``FusedDisks.dumbbell(aspect, diameter, mass)``,
+    two disks of diameter ``diameter`` (D) whose centres are ``aspect`` x D apart, of
+    mass ``mass`` (m); L/D 1 unless given."""
+    return FusedDisks.dumbbell(aspect, diameter, mass)
+
+
+#: kind -> alias (lower case) -> the callable building it from its parameters; an
+#: alias is looked up before the registered type names
+ALIASES = {"shape": {"dumbbell": dumbbell, "disk": Disk}}
+#: the keys that name a component, and the shortcut keys each one replaces
+COMPONENT_KEYS = {"shape": ("aspect",), "rule": ("restitution", "contact_time"),
+                  "boundary": ("shear_rate",)}
 
 
 @attrs.frozen
@@ -33,15 +64,16 @@ class RunKey:
     """One key of a run configuration: its ``name`` (TOML; the flag is ``--name`` with
     ``-`` for ``_``), ``default`` (None: unset), ``kind`` (float, int or str: what the
     flag parses; ``merged`` checks the value), ``help`` (one line, with units),
-    ``metavar`` and ``choices`` of the flag, and whether it describes the ``scene``
-    (the bodies and their box) rather than the run."""
+    ``metavar`` of the flag, and whether it is a ``scene`` key (of the bodies and
+    their box) that a study's scenes vary (``SCENE_KEYS``: its grid keys and table
+    columns). ``rule`` and ``boundary`` are not: they name a component for every run
+    (in a study, in its ``[run]`` table)."""
 
     name: str
     default: object
     kind: type
     help: str
     metavar: str = None
-    choices: tuple = None
     scene: bool = False
 
     @property
@@ -56,8 +88,10 @@ class RunKey:
 
 
 RUN_KEYS = (
-    RunKey("shape", "dumbbell", str, "body shape: dumbbell (two fused disks) or disk",
-           choices=SHAPES, scene=True),
+    RunKey("shape", "dumbbell", str, "body shape: dumbbell (two fused disks, L/D aspect) "
+           "or disk, or any registered shape by name (case-insensitive, e.g. FusedDisks "
+           "or a plugin's; granflow plugins lists them), its parameters in a [shape] "
+           "table or --shape-param KEY=VALUE", metavar="NAME", scene=True),
     RunKey("aspect", 1.0, float, "dumbbells only: distance of the two disk centres over "
            "the disk diameter, L/D", metavar="L/D", scene=True),
     RunKey("n", 216, int, "number of bodies", scene=True),
@@ -70,6 +104,14 @@ RUN_KEYS = (
            "none: the plain rule. The remedy where dense, inelastic scenes collapse: "
            "1e-6 to 1e-5 leave S and T unchanged (docs/accuracy.md)", metavar="TIME",
            scene=True),
+    RunKey("rule", None, str, "collision rule by name (case-insensitive: "
+           "NormalRestitution, TCModel or a plugin's), its parameters in a [rule] table or "
+           "--rule-param KEY=VALUE (then without restitution and contact_time); none: "
+           "NormalRestitution(restitution), within the TC model if contact_time is set",
+           metavar="NAME"),
+    RunKey("boundary", None, str, "box by name (case-insensitive: LeesEdwards, Periodic "
+           "or a plugin's), its parameters in a [boundary] table or --boundary-param "
+           "KEY=VALUE (then without shear_rate); none: from shear_rate", metavar="NAME"),
     RunKey("shear_rate", 1.0, float, "Lees-Edwards shear rate in 1/time, magnitude 1e-6 "
            "to 1e6; 0 for a periodic box without shear (strain is then time)",
            metavar="RATE", scene=True),
@@ -124,13 +166,174 @@ def read_toml(path):
         raise ParameterError(f"{path}: no such file") from None
     except UnicodeDecodeError:
         raise ParameterError(f"{path} is not a scene TOML file (not UTF-8 text)") from None
-    except (OSError, tomllib.TOMLDecodeError) as exc:
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(_given_twice(path) or f"{path} is not a readable TOML file "
+                             f"({exc})") from None
+    except OSError as exc:
         raise ParameterError(f"{path} is not a readable TOML file ({exc})") from None
     unknown = sorted(set(data) - set(DEFAULTS))
     if unknown:
         raise ParameterError(f"{path}: unknown key(s) {', '.join(unknown)}; known: "
                              f"{', '.join(DEFAULTS)}")
     return data
+
+
+def _given_twice(path):
+    """Why a scene file that TOML refuses names a component twice (``shape = ...`` and
+    a ``[shape]`` table), or None."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    for key in COMPONENT_KEYS:
+        if (re.search(rf"^\s*{key}\s*=", text, re.M)
+                and re.search(rf"^\s*\[\s*{key}\s*\]", text, re.M)):
+            return (f"{path}: {key} is given twice, as {key} = ... and as a [{key}] "
+                    f"table: keep one ({key} = \"NAME\" alone, or the [{key}] table with "
+                    "type = \"NAME\" and the parameters)")
+    return None
+
+
+def parse_params(kind, texts):
+    """The parameters of ``--shape-param KEY=VALUE`` flags (``kind`` "shape", "rule"
+    or "boundary") as a dict: each VALUE read as a TOML value (``2``, ``0.5``,
+    ``[[0, 0], [1, 0]]``, ``{type = "NormalRestitution", e = 0.8}``), else kept as
+    text."""
+    out = {}
+    for text in texts:
+        key, eq, value = text.partition("=")
+        key = key.strip()
+        if not eq or not key:
+            raise ParameterError(f"--{kind}-param {text!r} is not KEY=VALUE (for example "
+                                 f"--{kind}-param {'aspect=2' if kind == 'shape' else 'e=0.9'})")
+        if key == "type":
+            raise ParameterError(f"--{kind}-param type: name the {kind} with --{kind} NAME")
+        if key in out:
+            raise ParameterError(f"--{kind}-param {key} is given twice: give it once")
+        try:
+            out[key] = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key] = value.strip()
+    return out
+
+
+def _spec(kind, value):
+    """A component key's value as a name (aliases in lower case; a table holding only
+    its type is its name) or a dict ``{"type": name, **parameters}``; None stays
+    None (the default component)."""
+    if value is None:
+        return None
+    if isinstance(value, dict):
+        name = value.get("type")
+        params = {k: v for k, v in value.items() if k != "type"}
+    else:
+        name, params = value, {}
+    if not isinstance(name, str) or not name.strip():
+        raise ParameterError(
+            f"{kind} must be a name ({kind} = \"NAME\") or a [{kind}] table with type = "
+            f"\"NAME\" and the parameters, got {value!r}")
+    name = name.strip()
+    if name.lower() in ALIASES.get(kind, {}):
+        name = name.lower()
+    return {"type": name, **params} if params else name
+
+
+def _name(spec):
+    return spec if isinstance(spec, str) else spec["type"]
+
+
+def _parameter_list(builder):
+    """The keyword parameters of a component's builder (its class or alias), or None
+    if it takes any (``**kwargs``) or its signature is unknown."""
+    try:
+        parameters = inspect.signature(builder).parameters.values()
+    except (TypeError, ValueError):
+        return None
+    if any(p.kind is p.VAR_KEYWORD for p in parameters):
+        return None
+    return [p for p in parameters if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+
+
+def _parameters_text(parameters):
+    """"aspect=1.0, diameter=1.0" (a parameter without a default by its name alone)."""
+    return ", ".join(p.name if p.default is p.empty else f"{p.name}={p.default!r}"
+                     for p in parameters)
+
+
+def _check_params(kind, name, builder, params):
+    """ParameterError for a parameter the component does not take or one it needs."""
+    accepted = _parameter_list(builder)
+    if accepted is None:
+        return
+    known = _parameters_text(accepted) or "none"
+    where = f"in its [{kind}] table or with --{kind}-param KEY=VALUE"
+    for key in params:
+        if key not in {p.name for p in accepted}:
+            hint = (f"; {key} is a run key: put it above the [{kind}] table (a TOML table "
+                    "runs to the next one)" if key in DEFAULTS else "")
+            raise ParameterError(f"{kind} {name} has no parameter {key!r}; its parameters: "
+                                 f"{known}{hint}")
+    for p in accepted:
+        if p.default is p.empty and p.name not in params:
+            raise ParameterError(f"{kind} {name} needs the parameter {p.name}: give it "
+                                 f"{where} (its parameters: {known})")
+
+
+def aliases():
+    """The aliases of ``ALIASES`` as rows of ``granflow.registry.components()`` (for
+    ``granflow plugins``): ``note`` says what each builds, e.g. "alias:
+    dumbbell(aspect=1.0, diameter=1.0, mass=1.0)"."""
+    rows = []
+    for kind, table in ALIASES.items():
+        for name, builder in table.items():
+            package, version = package_of(builder)
+            params = _parameters_text(_parameter_list(builder) or [])
+            rows.append({"kind": kind, "name": name,
+                         "cls": f"{builder.__module__}.{builder.__qualname__}",
+                         "package": package, "version": version,
+                         "note": f"alias: {builder.__qualname__}({params})", "error": None})
+    return rows
+
+
+def component(kind, spec):
+    """The ``kind`` component ("shape", "rule" or "boundary") that ``spec`` names.
+
+    Parameters
+    ----------
+    kind : str
+        "shape", "rule" or "boundary".
+    spec : str or dict
+        A name, or ``{"type": name, **parameters}`` (a scene file's table). The name is
+        an alias of ``ALIASES`` (``dumbbell``, ``disk``) or a registered type
+        (``granflow.registry.find``: case-insensitive), built by ``from_dict`` or its
+        constructor as a run file's component is (``granflow.registry.rebuild``), so a
+        table is what the component's ``to_dict()`` gives. Parameters are in the
+        component's own units (D, m, 1 / time).
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, an unknown or missing parameter, or a value the component
+        refuses, naming the component.
+    """
+    spec = _spec(kind, spec)
+    name = _name(spec)
+    params = {} if isinstance(spec, str) else {k: v for k, v in spec.items() if k != "type"}
+    aliases = ALIASES.get(kind, {})
+    alias = aliases.get(name)
+    try:
+        cls = None if alias else find(kind, name)
+    except ParameterError as exc:
+        if not aliases:
+            raise
+        raise ParameterError(f"{exc}; aliases: {', '.join(aliases)}") from None
+    _check_params(kind, name, alias or cls, params)
+    try:
+        if alias:
+            return alias(**params)
+        return rebuild(kind, {"type": cls.__name__, **params})
+    except GranflowError as exc:
+        raise ParameterError(f"{kind} {name}: {exc}") from None
+    except (TypeError, ValueError, KeyError) as exc:  # a constructor refusing the input
+        raise ParameterError(f"{kind} {name}: {type(exc).__name__}: {exc}") from None
 
 
 def parse_target(text):
@@ -176,9 +379,8 @@ def merged(*layers):
     cfg = dict(DEFAULTS)
     for layer in layers:
         cfg.update({k: v for k, v in layer.items() if v is not None})
-    if cfg["shape"] not in SHAPES:
-        raise ParameterError(f"shape must be one of {', '.join(SHAPES)}, got "
-                             f"{cfg['shape']!r}")
+    for kind in COMPONENT_KEYS:
+        cfg[kind] = _spec(kind, cfg[kind])
     for key in RUN_KEYS:
         if key.kind is not str and cfg[key.name] is not None:
             cfg[key.name] = _number(key.name, cfg[key.name], key.kind)
@@ -201,9 +403,7 @@ def merged(*layers):
                              f"{cfg['contact_time']!r}; leave it out for the plain rule")
     if cfg["seed"] < 0:
         raise ParameterError(f"seed must be an integer >= 0, got {cfg['seed']}")
-    if cfg["shape"] == "disk" and any(layer.get("aspect") is not None for layer in layers):
-        raise ParameterError("aspect (L/D) applies only to dumbbells, not to shape disk: "
-                             "leave it out (a dumbbell of aspect 0 is a disk)")
+    _check_shortcuts(cfg, layers)
     out = cfg["out"]
     if out is not None and (not isinstance(out, str | os.PathLike) or not os.fspath(out)):
         raise ParameterError(f"out must be a file name, got {out!r}")
@@ -217,27 +417,67 @@ def merged(*layers):
     return cfg
 
 
+def _check_shortcuts(cfg, layers):
+    """ParameterError if a shortcut key (``aspect``, ``restitution``, ``contact_time``,
+    ``shear_rate``) is given in any layer together with a named component it does not
+    belong to."""
+    given = [key for key in DEFAULTS if any(layer.get(key) is not None for layer in layers)]
+    shape = cfg["shape"]
+    if "aspect" in given and shape != "dumbbell":
+        if shape == "disk":
+            raise ParameterError("aspect (L/D) applies only to dumbbells, not to shape "
+                                 "disk: leave it out (a dumbbell of aspect 0 is a disk)")
+        if isinstance(shape, dict) and "aspect" in shape:
+            raise ParameterError("aspect is given twice, as the aspect key (--aspect) and "
+                                 "as a parameter of the shape: give it once")
+        raise ParameterError(
+            f"aspect (L/D) is the shortcut of shape dumbbell, not a parameter of shape "
+            f"{_name(shape)}: leave it out, and give the shape's parameters in its "
+            "[shape] table or with --shape-param KEY=VALUE")
+    defaults = {"rule": "NormalRestitution(restitution), within TCModel if contact_time "
+                        "is set",
+                "boundary": "LeesEdwards(shear_rate), Periodic if it is 0"}
+    for kind, default in defaults.items():
+        for key in COMPONENT_KEYS[kind]:
+            if cfg[kind] is not None and key in given:
+                raise ParameterError(
+                    f"{key} is a shortcut of the default {kind} ({default}), not a "
+                    f"parameter of {kind} {_name(cfg[kind])}: leave {key} out, and give "
+                    f"the {kind}'s parameters in its [{kind}] table or with "
+                    f"--{kind}-param KEY=VALUE")
+
+
 def build_scene(cfg):
-    """The Scene of a configuration (``shear_rate`` 0: a periodic box; ``contact_time``
-    set: the TC model around the normal restitution)."""
-    shape = Disk() if cfg["shape"] == "disk" else FusedDisks.dumbbell(cfg["aspect"])
-    boundary = LeesEdwards(cfg["shear_rate"]) if cfg["shear_rate"] else Periodic()
-    rule = NormalRestitution(cfg["restitution"])
-    if cfg["contact_time"] is not None:
-        rule = TCModel(rule, cfg["contact_time"])
-    return Scene(shape, rule, boundary)
+    """The Scene of a configuration: the named components (``component``), else the
+    shortcut keys' (the dumbbell of ``aspect``; ``NormalRestitution(restitution)``,
+    within the TC model if ``contact_time`` is set; ``shear_rate`` 0: a periodic
+    box)."""
+    shape = cfg["shape"]
+    if shape == "dumbbell":
+        shape = {"type": "dumbbell", "aspect": cfg["aspect"]}
+    if cfg["rule"] is not None:
+        rule = component("rule", cfg["rule"])
+    else:
+        rule = NormalRestitution(cfg["restitution"])
+        if cfg["contact_time"] is not None:
+            rule = TCModel(rule, cfg["contact_time"])
+    if cfg["boundary"] is not None:
+        boundary = component("boundary", cfg["boundary"])
+    else:
+        boundary = LeesEdwards(cfg["shear_rate"]) if cfg["shear_rate"] else Periodic()
+    return Scene(component("shape", shape), rule, boundary)
 
 
 def scene_mismatch(cfg, given, scene, n, area_fraction):
     """Why the scene keys in ``given`` (those the user set) disagree with a stored
     run (its Scene, number of bodies and area fraction), or None if they agree."""
-    keys = [k for k in SCENE_KEYS if given.get(k) is not None]
+    keys = [k for k in DEFAULTS
+            if (k in SCENE_KEYS or k in COMPONENT_KEYS) and given.get(k) is not None]
     if not keys:
         return None
     want = build_scene(cfg)
-    parts = {"shape": ("shape", "aspect"), "rule": ("restitution", "contact_time"),
-             "boundary": ("shear_rate",)}
-    for part, part_keys in parts.items():
+    for part, shortcuts in COMPONENT_KEYS.items():
+        part_keys = (part, *shortcuts)
         mine, theirs = getattr(want, part).to_dict(), getattr(scene, part).to_dict()
         if any(k in keys for k in part_keys) and mine != theirs:
             return f"its {part} is {theirs}, not {mine}"
@@ -324,7 +564,9 @@ def scene_toml():
         lines += ["# " + part for part in textwrap.wrap(f"{key.name}: {key.help}", 86)]
         if key.default is None:
             example = {"out": '"run.h5"', "target_error": "{ S = 0.005, T = 0.01 }",
-                       "contact_time": "1e-05"}
+                       "contact_time": "1e-05",
+                       "rule": '{ type = "NormalRestitution", e = 0.9 }',
+                       "boundary": '"Periodic"'}
             lines += [f"# {key.name} = {example.get(key.name, '...')}"]
         else:
             value = f'"{key.default}"' if isinstance(key.default, str) else \

@@ -86,7 +86,7 @@ def test_scene_toml_from_docs_and_its_keys(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["run", "--bogus"], "unrecognized arguments"),
-    (["run", "--shape", "cube"], "invalid choice"),
+    (["run", "--shape", "cube"], "unknown shape type 'cube'"),
     (["run", "--aspect", "x"], "invalid float"),
     (["run", "--area-fraction", "1.5"], "area_fraction"),
     (["run", "--n", "1"], "n must be"),
