@@ -12,6 +12,7 @@ nav:
       - Conventions: conventions.md
       - Writing an observable: observables.md
       - Writing a component: kernels.md
+      - Extending granflow: extending.md
       - The event-driven engine: engine.md
       - Run file format: format.md
       - Speed against error: accuracy.md

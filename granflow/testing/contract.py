@@ -529,13 +529,13 @@ def gaps_along(shape_a, body_a, shape_b, body_b, times):
 
 
 def brute_force_time_to_contact(shape_a, body_a, shape_b, body_b, t_max, samples=20001,
-                                depth=1e-11):
+                                depth=1e-11, level=0.0):
     """Independent reference for ``time_to_contact``: (t_first, min_gap).
 
     The gap is sampled at ``samples`` equally spaced times on [0, t_max]; the first
     sample with gap < -depth (a real overlap, deeper than the engine's contact
     tolerance of ~5e-13 sigma) brackets the first crossing with the sample before it,
-    refined by bisection on gap < 0 to one ulp of time. Returns inf if no sample
+    refined by bisection on gap < ``level`` to one ulp of time. Returns inf if no sample
     overlaps (an overlap shorter than t_max / samples can be missed). Bodies already
     overlapping at t = 0 give t_first = 0.
 
@@ -549,6 +549,10 @@ def brute_force_time_to_contact(shape_a, body_a, shape_b, body_b, t_max, samples
         Equally spaced gap samples on [0, t_max]. Default 20001.
     depth : float
         Overlap that counts as a crossing. Default 1e-11.
+    level : float
+        Gap whose crossing the bisection refines, in [-depth, 0]: 0 (the default) the
+        zero of the gap, -depth the time the overlap first reaches ``depth`` (a bound
+        no contact search may pass, grazing or not).
 
     Returns
     -------
@@ -571,7 +575,7 @@ def brute_force_time_to_contact(shape_a, body_a, shape_b, body_b, t_max, samples
         mid = 0.5 * (lo + hi)
         if mid <= lo or mid >= hi:
             break
-        if gaps_along(shape_a, body_a, shape_b, body_b, [mid])[0] < 0.0:
+        if gaps_along(shape_a, body_a, shape_b, body_b, [mid])[0] < level:
             hi = mid
         else:
             lo = mid

@@ -6,7 +6,11 @@
 
 Shapes: ``disks``, ``dumbbells`` (aspect L/D in [0, 1]), ``fused_disks`` (k disks at
 arbitrary offsets, explicit mass and moment of inertia) and ``shapes`` (any of them).
-Bodies: ``bodies``. Contacts (each drawn with its shapes unless they are given):
+Bodies: ``bodies`` (from ``vectors`` for positions and velocities, ``angles`` for
+orientations, ``spins``); boxes and states: ``boxes``, ``box_states`` (bodies inside a
+periodic box, with a shear offset), ``image_rows``; for rules, ``since_times`` (time
+since a body's previous collision). Contacts (each drawn with its shapes unless they
+are given):
 ``touching_collisions`` (touching, approaching at the contact), ``free_pairs`` (apart
 at t = 0, moving and spinning at random), ``near_grazing_pairs`` (rewound from a
 contact whose normal approach speed is a tiny fraction of the contact velocity) and
@@ -21,6 +25,7 @@ from hypothesis import strategies as st
 
 from ..contact import Body, contact_geometry, gap
 from ..shapes import Disk, FusedDisks
+from ..state import State
 from .contract import contact_velocity, gaps_along, touching_pair
 
 
@@ -174,3 +179,35 @@ def receding_pairs(draw, shape_a=None, shape_b=None, speed=2.0, spin=8.0):
     v = draw(reals(0.0, speed)) * u + draw(reals(-speed, speed)) * np.array([-u[1], u[0]])
     a = Body(b.position + dist * u, b.velocity + v, draw(angles()), draw(spins(spin)))
     return sa, a, sb, b
+
+
+def since_times():
+    """Time since a body's previous collision, as a rule's kernel receives it: inf (none)
+    or log-uniform in [1e-9, 1e3] (both sides of any history threshold, such as the TC
+    model's contact time)."""
+    return st.one_of(st.just(math.inf), reals(-9.0, 3.0).map(lambda x: 10.0 ** x))
+
+
+def boxes(min_side=6.0, max_side=30.0):
+    """Box sides (lx, ly) in [min_side, max_side] (D)."""
+    return st.tuples(reals(min_side, max_side), reals(min_side, max_side)).map(np.array)
+
+
+def image_rows(bound=3):
+    """Image rows ky in [-bound, bound] (integers)."""
+    return st.integers(-bound, bound)
+
+
+@st.composite
+def box_states(draw, n=2, box=None, speed=2.0, spin=5.0):
+    """``State`` of ``n`` bodies at positions inside [0, lx) x [0, ly) (``box``, or
+    drawn by ``boxes``), velocities in [-speed, speed]^2, any angle, spins in
+    [-spin, spin], and a shear offset in [0, lx). Bodies may overlap: this is a state
+    for the boundary's bookkeeping, not for a run."""
+    lx, ly = draw(boxes()) if box is None else box
+    frac = st.floats(0.0, 1.0, exclude_max=True)
+    # (frac * side rounds to side for frac within an ulp of 1: % puts it at 0)
+    positions = [[draw(frac) * lx % lx, draw(frac) * ly % ly] for _ in range(n)]
+    return State(positions, [draw(vectors(speed)) for _ in range(n)],
+                 [draw(angles()) for _ in range(n)], [draw(spins(spin)) for _ in range(n)],
+                 [lx, ly], shear_offset=draw(frac) * lx)
