@@ -92,6 +92,18 @@ class TestRatios(ObservableContract):
     observable = gf.observables.PaperRatios()
 
 
+class TestMeanSpin(ObservableContract):
+    observable = gf.observables.MeanAngularVelocity()
+
+
+class TestDissipation(ObservableContract):
+    observable = gf.observables.Dissipation()
+
+
+class TestEnergyBalance(ObservableContract):
+    observable = gf.observables.EnergyBalance()
+
+
 # -- the kit catches broken components -----------------------------------------------
 
 
