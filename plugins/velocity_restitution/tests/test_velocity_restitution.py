@@ -1,11 +1,12 @@
-"""The plugin rule: its law, granflow's contract checks, the engine and run files."""
+"""The plugin rule: its law, granflow's contract kit (one line per configuration), the
+engine and run files."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
 import granflow as gf
-from granflow.testing import check_collision, check_rule_conservation, find_overlaps
+from granflow.testing import RuleContract, check_collision, find_overlaps
 from granflow.testing import strategies as gst
 from granflow.testing.contract import contact_velocity
 from granflow_velocity_restitution import VelocityDependentRestitution, restitution
@@ -43,20 +44,32 @@ def test_collisions_conserve_and_restitute_at_e_of_the_impact_speed(c, e_min, b)
     assert -info["dE"] == pytest.approx(lost, rel=1e-9, abs=info["tol_e"])
 
 
-def test_contract_kit_checks_the_declared_law():
-    """check_rule_conservation checks e(v) against the kernel on dumbbells and disks; a
-    rule whose declared law is not what its kernel does fails it (here the kernel's
-    e(v) declared as the constant e_min)."""
+class TestOnDumbbells(RuleContract):
     rule = VelocityDependentRestitution(0.5, 0.8)
-    for shape in (gf.Disk(), gf.FusedDisks.dumbbell(1.0)):
-        check_rule_conservation(rule, shape, examples=100)
 
-    class ClaimsConstant(VelocityDependentRestitution):
-        def normal_restitution(self, gn, since_a, since_b):
-            return self.e_min
 
+class TestOnDisks(RuleContract):
+    rule, shape = VelocityDependentRestitution(0.5, 0.8), gf.Disk()
+
+
+class TestElastic(RuleContract):  # e_min = 1: e(v) = 1, no energy lost
+    rule = VelocityDependentRestitution(1.0, 0.8)
+
+
+class _ClaimsConstant(VelocityDependentRestitution):
+    """The kernel's e(v) declared as the constant e_min."""
+
+    def normal_restitution(self, gn, since_a, since_b):
+        return self.e_min
+
+
+class _ClaimsConstantSuite(RuleContract):
+    rule = _ClaimsConstant(0.5, 0.8)
+
+
+def test_contract_kit_catches_a_law_the_kernel_does_not_keep():
     with pytest.raises(AssertionError, match="declares e = 0.5"):
-        check_rule_conservation(ClaimsConstant(0.5, 0.8), gf.Disk(), examples=20)
+        _ClaimsConstantSuite().test_collision_conserves_and_keeps_its_declared_law()
 
 
 def test_parameters_are_checked():
