@@ -36,6 +36,7 @@ import multiprocessing
 import os
 import pickle
 import sys
+import threading
 import time
 import tomllib
 from collections.abc import Mapping
@@ -67,6 +68,8 @@ POOL_RETRIES = 2
 RUNNING_WINDOW = 3 * CHECKPOINT_EVERY
 #: seeds from which a scene's standard errors come from their spread (StudyResults)
 SEEDS_FOR_SPREAD = 4
+#: seconds between a pool worker's checks that its study process is still there
+PARENT_CHECK_S = 1.0
 #: statuses of a run in the index
 STATUSES = ("pending", "running", "done", "failed")
 
@@ -475,7 +478,8 @@ class Study:
             else:
                 todo.append(dict(r, path=path, mode=mode, observables=self.observables))
         index = {"format": INDEX_FORMAT, "version": INDEX_VERSION,
-                 "definition": self.definition(), "order": order, "entries": entries}
+                 "definition": self.definition(), "order": order,
+                 "current": [r["file"] for r in runs], "entries": entries}
         _write_index(out, index)
         done_before = len(runs) - len(todo)
         if done_before:
@@ -658,6 +662,21 @@ def _result(future, task, lost):
                 "error": f"{lost} ({type(exc).__name__}: {exc})", "collisions": 0}
 
 
+def exit_with_parent(parent, every=PARENT_CHECK_S):
+    """Make this worker process exit when the study that started it (process
+    ``parent``) is gone: a killed ``study run`` must not leave workers writing its run
+    files, which a second ``study run`` would then write too. A daemon thread checks
+    the parent process id every ``every`` seconds (a process whose parent dies is
+    re-parented); the run files are written atomically, so an exit loses at most the
+    run's work since its last checkpoint."""
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(every)
+        os._exit(3)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 def _on_pool(workers, tasks, finished_one, say):
     """Run ``tasks`` on local processes; the runs of a pool that broke (a worker process
     killed, out of memory) go to a new pool, up to ``POOL_RETRIES`` times each, as dask
@@ -668,7 +687,8 @@ def _on_pool(workers, tasks, finished_one, say):
         count = min(workers or os.cpu_count() or 1, len(tasks))
         # spawn: fresh interpreters (no fork of a process with threads, e.g. a client)
         pool = concurrent.futures.ProcessPoolExecutor(
-            count, mp_context=multiprocessing.get_context("spawn"))
+            count, mp_context=multiprocessing.get_context("spawn"),
+            initializer=exit_with_parent, initargs=(os.getpid(),))
         try:
             futures = {pool.submit(run_task, t): t for t in tasks}  # FIFO: longest first
             for future in concurrent.futures.as_completed(futures):
@@ -795,13 +815,19 @@ def run_status(out, entry, now=None):
     return "running" if age < RUNNING_WINDOW else "incomplete"
 
 
+def _current(index):
+    """The file names of the runs of the study as last defined, in the index's order."""
+    current = set(index.get("current", index["order"]))
+    return [name for name in index["order"] if name in current]
+
+
 def study_status(out, now=None):
     """status -> list of file names of the study in ``out`` (see ``run_status``), and
     file name -> error message of the failed runs."""
     out = os.path.abspath(os.fspath(out))
     index = _read_index(out)
     groups = {}
-    for name in index["order"]:
+    for name in _current(index):
         entry = index["entries"][name]
         groups.setdefault(run_status(out, entry, now), []).append(name)
     errors = {n: e.get("error") for n, e in index["entries"].items()
@@ -817,7 +843,10 @@ def load_study(out, files=None):
     out : str or os.PathLike
         A study's folder (``Study.run(out)``, ``granflow study run --out``).
     files : list of str, optional
-        Only these runs (file names of the index); default every run of the index.
+        Only these runs (file names of the index); default the runs of the study as
+        last defined (``study.json``'s "current": a run of an earlier definition that
+        the last one left out, e.g. a scene since run with another rule, is not part
+        of it; an index written before "current" existed: every run of the index).
 
     Returns
     -------
@@ -825,7 +854,7 @@ def load_study(out, files=None):
     """
     out = os.path.abspath(os.fspath(out))
     index = _read_index(out)
-    names = index["order"] if files is None else list(files)
+    names = _current(index) if files is None else list(files)
     by_scene, failed = {}, []
     for name in names:
         entry = index["entries"][name]
@@ -930,6 +959,6 @@ class StudyResults:
             writer.writerows(self.rows)
 
 
-__all__ = ["INDEX", "Study", "StudyResults", "connect", "estimated_cost",
+__all__ = ["INDEX", "Study", "StudyResults", "connect", "estimated_cost", "exit_with_parent",
            "import_observables", "load_study", "move_aside", "new_run", "run_status",
            "run_task", "scene_name", "study_status"]

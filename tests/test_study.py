@@ -401,6 +401,48 @@ def test_a_scheduler_and_a_worker_started_by_hand(done, tmp_path):
     assert [r["S"] for r in got] == [r["S"] for r in done[1].rows]
 
 
+def test_a_killed_study_takes_its_workers_with_it(tmp_path):
+    """SIGKILL of ``study run``: its pool's workers exit within a few seconds
+    (``exit_with_parent``) instead of running on and writing its run files."""
+    toml = tmp_path / "long.toml"
+    toml.write_text('[grid]\narea_fraction = [0.3, 0.5]\n[run]\nn = 40\nstrain = 5000\n'
+                    'equilibrate = 1.0\n')
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [os.path.dirname(os.path.dirname(gf.__file__)), os.environ.get("PYTHONPATH", "")]))
+    study = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from granflow.cli import main; "
+         "sys.exit(main(sys.argv[1:]))", "study", "run", str(toml), "--out",
+         str(tmp_path / "s"), "--workers", "2", "--no-progress"], env=env,
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(1200):               # until both runs write their run files
+            if len(list((tmp_path / "s").glob("*.h5"))) == 2:
+                break
+            time.sleep(0.1)
+        children = subprocess.run(["pgrep", "-P", str(study.pid)], capture_output=True,
+                                  text=True).stdout.split()
+        workers = [int(pid) for pid in children]
+        assert len(workers) >= 2              # two workers (and the resource tracker)
+    finally:
+        study.kill()
+        study.wait(timeout=30)
+    deadline = time.monotonic() + 10 * study_module.PARENT_CHECK_S + 5
+    alive = workers
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.2)
+        alive = [pid for pid in workers if process_runs(pid)]
+    assert alive == []
+
+
+def process_runs(pid):
+    """Whether process ``pid`` exists and is not a zombie (Linux /proc)."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            return "(zombie)" not in f.read()
+    except FileNotFoundError:
+        return False
+
+
 # -- command line ------------------------------------------------------------------------------
 def test_the_command_line(done, tmp_path, capsys):
     out = copy_of(done, tmp_path)

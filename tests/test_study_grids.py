@@ -9,6 +9,8 @@ import pytest
 
 import granflow as gf
 from granflow import cli, config
+from granflow import study as study_module
+from granflow.observables.kinematics import restitution
 from granflow.rules import NormalRestitution, TCModel
 
 PAPER = os.path.join(os.path.dirname(__file__), "..", "examples", "paper")
@@ -107,3 +109,26 @@ def test_the_full_paper_study_file_is_the_papers_grid():
             assert set(target) == {"T"}      # disks have no S: they stop on T alone
         else:
             assert target["S"] / root <= 0.005
+
+
+def test_a_scene_left_out_of_the_study_leaves_its_table(tmp_path):
+    """A study run again with a scene taken out (say, one since run with the TC model)
+    keeps that scene's files in the folder but not in its table or status."""
+    run = {"n": 40, "strain": 2.0, "equilibrate": 1.0}
+    both = gf.Study({"area_fraction": [0.3, 0.5]}, run=run)
+    both.run(tmp_path, workers=1, progress=False)
+    one = gf.Study({"area_fraction": [0.3]}, run=run)
+    results = one.run(tmp_path, workers=1, progress=False)
+    assert [r["scene"] for r in results.rows] == ["phi0.3-ld1-e0.8-n40"]
+    loaded = gf.load_study(tmp_path)
+    assert [r["scene"] for r in loaded.rows] == ["phi0.3-ld1-e0.8-n40"]
+    groups, _ = study_module.study_status(tmp_path)
+    assert groups == {"done": ["phi0.3-ld1-e0.8-n40-seed1.h5"]}
+    assert (tmp_path / "phi0.5-ld1-e0.8-n40-seed1.h5").exists()    # nothing deleted
+
+
+def test_the_papers_ratios_know_the_restitution_inside_a_tc_model():
+    """PaperRatios scales by 1 - e^2: within a TC model, e of the rule it wraps."""
+    scene = config.build_scene(config.merged({"contact_time": 1e-5, "restitution": 0.7}))
+    assert restitution(scene) == 0.7
+    assert restitution(config.build_scene(config.merged({}))) == 0.8

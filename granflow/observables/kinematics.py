@@ -176,6 +176,10 @@ def area_fraction(scene, state):
 
 
 def restitution(scene):
-    """The normal coefficient of restitution of the scene's rule (``rule.e``), nan if
-    the rule has none."""
-    return float(getattr(scene.rule, "e", np.nan))
+    """The normal coefficient of restitution of the scene's rule: ``rule.e``, or that
+    of the rule it wraps (a TC model's ``rule.rule.e``: e of every collision it does
+    not make elastic); nan if there is none."""
+    rule = scene.rule
+    while not hasattr(rule, "e") and hasattr(rule, "rule"):
+        rule = rule.rule
+    return float(getattr(rule, "e", np.nan))
