@@ -9,6 +9,8 @@ nav:
   - User guide:
       - Running and measuring: running.md
       - Studies over a grid: studies.md
+      - Reproducing the paper: reproduction.md
+      - "The paper's statements checked": paper/checks.md
       - Conventions: conventions.md
       - Writing an observable: observables.md
       - Writing a component: kernels.md
