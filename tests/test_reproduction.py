@@ -3,7 +3,9 @@ synthetic tables built to follow the paper's laws (every check agrees) or to bre
 (that check differs), the seeds' agreement with their blocking errors on draws whose
 errors are known, and the files of ``granflow study figures``."""
 
+import csv
 import math
+import os
 import types
 
 import numpy as np
@@ -94,3 +96,22 @@ def test_the_seeds_agreement_measures_the_errors():
     assert right["within_2"] == pytest.approx(0.954, abs=3 * math.sqrt(0.046 * 0.954 / 400))
     under = reproduction.seed_agreement(runs(2 * sigma), names=("T",))["T"]
     assert under["rms_z"] == pytest.approx(2.0, abs=6 / math.sqrt(800))
+
+
+def test_the_committed_checks_follow_from_the_committed_table(tmp_path):
+    """docs/paper/checks.md (the table of statements) is what paper_checks makes of
+    docs/paper/grid.csv, the full grid's table (docs/reproduction.md quotes both)."""
+    paper = os.path.join(os.path.dirname(__file__), "..", "docs", "paper")
+    text = {"shape", "scene", "err_from"}
+    with open(os.path.join(paper, "grid.csv")) as f:
+        rows = [{k: (v if k in text else None if v == "" else float(v))
+                 for k, v in row.items()} for row in csv.DictReader(f)]
+    assert len(rows) == 210
+    fits = figures.power_law_fits(rows, say=lambda _: None)
+    path = tmp_path / "checks.md"
+    reproduction.write_checks(reproduction.paper_checks(rows, fits), {}, path)
+    with open(path) as f:
+        made = f.read().strip().splitlines()
+    with open(os.path.join(paper, "checks.md")) as f:
+        committed = f.read().split("\n\nSeeds against")[0].strip().splitlines()
+    assert made == committed
