@@ -396,14 +396,19 @@ class RuleContract(_Contract):
     @SETTINGS
     @given(data=st.data(), since_a=gst.since_times(), since_b=gst.since_times())
     def test_swapping_the_bodies_reverses_the_impulse(self, data, since_a, since_b):
-        """The impulse on b of the swapped pair is minus the impulse on a, to the
-        rounding of an impulse of size |g| / K: 4 ROUND (|P| + 2 |g| / K)."""
+        """The impulse on b of the swapped pair is minus the impulse on a, to rounding:
+        4 ROUND (|P| + 2 G / K), G = |v_a| + |v_b| + |w_a| |ca| + |w_b| |cb| the size
+        of the terms of the contact velocity g (whose rounding, not |g|, sets that of
+        P = O(g / K) when the terms nearly cancel)."""
         rule, shape = self._get("rule"), self._get("shape")
         sa, a, sb, b = data.draw(gst.touching_collisions(shape, shape))
         _, _, info = apply_impulse(rule, sa, a, sb, b, since_a, since_b)
         _, _, swapped = apply_impulse(rule, sb, b, sa, a, since_b, since_a)
         p, q = info["impulse"], swapped["impulse"]
-        scale = float(np.hypot(*p)) + 2.0 * float(np.hypot(*info["g"])) / info["K"]
+        terms = (float(np.hypot(*a.velocity)) + float(np.hypot(*b.velocity))
+                 + abs(a.angular_velocity) * float(np.hypot(*info["ca"]))
+                 + abs(b.angular_velocity) * float(np.hypot(*info["cb"])))
+        scale = float(np.hypot(*p)) + 2.0 * terms / info["K"]
         assert np.all(np.abs(p + q) <= 4.0 * ROUND * scale), \
             f"impulse {p.tolist()}, swapped {q.tolist()}"
 
