@@ -2,7 +2,8 @@
 
 The fits and the missing-scene lines are checked on synthetic rows of a study's table;
 the figures end to end on two real studies, run once for the module: the example
-examples/paper/quick.toml (16 runs of 60 dumbbells, about a minute on 2 cores) and a
+examples/paper/quick.toml (16 runs of 60 dumbbells, about a minute on 2 cores, on a
+dask LocalCluster) and a
 tiny one (12 runs of 40 dumbbells over a strain of 4) with the scenes of figures 3 and 8
 (L/D 1, phi 0.1 and 0.7, e 0.95, 0.8, 0.7).
 """
@@ -131,12 +132,18 @@ def test_a_study_without_the_scenes_of_a_figure_does_not_write_it(tmp_path):
 
 @pytest.fixture(scope="module")
 def studies(tmp_path_factory):
-    """The quick example study (through the command line) and the tiny study of the
-    scenes of figures 3 and 8, each run once."""
+    """The quick example study (through the command line, on a dask LocalCluster: the
+    local pool runs it in tests/test_study.py) and the tiny study of the scenes of
+    figures 3 and 8 (on the pool), each run once."""
+    distributed = pytest.importorskip("dask.distributed")
     root = tmp_path_factory.mktemp("studies")
     quick = root / "quick"
-    assert cli.main(["study", "run", os.path.join(ROOT, "examples", "paper", "quick.toml"),
-                     "--out", str(quick), "--no-progress"]) == 0
+    with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                  dashboard_address=None) as cluster:
+        assert cli.main(["study", "run", os.path.join(ROOT, "examples", "paper",
+                                                      "quick.toml"),
+                         "--out", str(quick), "--scheduler", cluster.scheduler_address,
+                         "--no-progress"]) == 0
     small = root / "small"
     gf.Study({"area_fraction": [0.1, 0.7], "restitution": [0.95, 0.8, 0.7]},
              run={"n": 40, "strain": 4.0, "equilibrate": 1.0}, seeds=2

@@ -512,3 +512,6 @@ def test_the_quick_paper_study_runs_from_the_command_line(tmp_path, capsys):
     for phi in (0.3, 0.5):
         for ld in (0.5, 1.0):
             assert by[(phi, ld, 0.7)]["T"] < by[(phi, ld, 0.9)]["T"]
+    # and its figures (tests/test_figures.py checks them on the same study run on dask)
+    assert cli.main(["study", "figures", str(out), "-o", str(tmp_path / "figs")]) == 0
+    assert "wrote " + str(tmp_path / "figs" / "fig07.png") in capsys.readouterr().out

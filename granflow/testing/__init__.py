@@ -4,8 +4,7 @@ The contract kit (``granflow.testing.suites``, docs/extending.md): pytest base
 classes ``ShapeContract``, ``RuleContract``, ``BoundaryContract`` and
 ``ObservableContract`` that run granflow's contract on one component in one line,
 ``class TestMine(RuleContract): rule = MyRule(0.8)``, and the hypothesis
-``strategies`` they draw from. They need hypothesis (granflow's ``test`` extra):
-without it only the helpers below are here.
+``strategies`` they draw from (hypothesis, a dependency of granflow).
 
 ``find_overlaps``; the contract checks ``check_rule_conservation``,
 ``check_shape_contact``, ``check_collision`` (conservation and the rule's declared
@@ -26,10 +25,5 @@ __all__ = ["find_overlaps", "brute_force_time_to_contact", "check_collision",
            "BoundaryContract", "ObservableContract", "RuleContract", "ShapeContract",
            "strategies"]
 
-try:  # the kit needs hypothesis; `import granflow` (the command line) does not
-    from . import strategies
-    from .suites import BoundaryContract, ObservableContract, RuleContract, ShapeContract
-except ModuleNotFoundError as missing:
-    if missing.name != "hypothesis":
-        raise
-    __all__ = __all__[:9]
+from . import strategies
+from .suites import BoundaryContract, ObservableContract, RuleContract, ShapeContract
