@@ -16,6 +16,8 @@ import re
 import numba as nb
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import granflow as gf
 from granflow.boundaries import BoundaryKernels
@@ -194,12 +196,22 @@ class _QuietRule(gf.NormalRestitution):
         return False
 
 
-def test_rule_suite_catches():
+@settings(max_examples=5, deadline=None, database=None)
+@given(data=st.data())
+def test_rule_suite_catches_a_rule_that_reads_one_body_only(data):
+    """The swap check on any contact, with one body's time below the contact time and
+    the other's above it (where a one-sided rule shows; random times find such a pair
+    in 30 examples only by luck)."""
     one_sided = _suite(RuleContract, rule=_OneSidedTC(gf.NormalRestitution(0.6), 1e-4))
+    swap = RuleContract.test_swapping_the_bodies_reverses_the_impulse.hypothesis.inner_test
     with pytest.raises(AssertionError, match="swapped"):
-        one_sided.test_swapping_the_bodies_reverses_the_impulse()
+        swap(one_sided, data, 1e-6, 1.0)
+    law = RuleContract.test_collision_conserves_and_keeps_its_declared_law.hypothesis
     with pytest.raises(AssertionError, match="declares e"):
-        one_sided.test_collision_conserves_and_keeps_its_declared_law()
+        law.inner_test(one_sided, data, np.zeros(2), 1e-6, 1.0)
+
+
+def test_rule_suite_catches_a_rule_that_hides_its_losses():
     quiet = _suite(RuleContract, rule=_QuietRule(0.7))
     with pytest.raises(AssertionError, match="not dissipative"):
         quiet.test_dissipative_says_whether_energy_is_lost()
