@@ -21,12 +21,14 @@ OUT = pathlib.Path(__file__).with_suffix(".svg")
 # top to bottom, as tests/test_layers.py orders them: (layer, modules, what the layer
 # below hands up to it)
 LAYERS = [
-    ("command line", "cli.py: granflow run / summary / snapshot / profiles / bench",
-     "the bench suites"),
+    ("command line", "cli.py: granflow run / summary / snapshot / profiles / study / "
+     "plugins / bench", "the bench suites"),
     ("benchmarks", "bench/ (speed, accuracy, growth; engine/: one engine detail each)",
      "the public API: import granflow as gf"),
     ("public API", "__init__.py (the names of docs/api.md)",
-     "the contract checks, the run keys, the figures of a run file"),
+     "Study, load_study, paper_figures, paper_checks"),
+    ("studies", "study.py (grids x seeds, pool or dask), figures.py, reproduction.py",
+     "the contract kit, the run keys, the figures of a run file"),
     ("tools", "testing/, config.py (run keys, built-in scene), plots.py",
      "Simulation, initial_state, resume"),
     ("simulation", "simulation.py (Simulation), initial.py (initial_state), resume.py",
@@ -45,17 +47,18 @@ LAYERS = [
      "codegen.py, progress.py", None),
 ]
 
-COLOURS = ["#d9e8f5", "#d6eef0", "#dcefdc", "#eaf3d2", "#e6ddf3", "#f6d6e6", "#fbe5c8",
-           "#fde9c9", "#fdf3c4", "#eeeeee", "#e0e0e0"]
+COLOURS = ["#dde3f7", "#d9e8f5", "#d6eef0", "#dcefdc", "#eaf3d2", "#e6ddf3", "#f6d6e6",
+           "#fbe5c8", "#fde9c9", "#fdf3c4", "#eeeeee", "#e0e0e0"]
 
 
 def draw():
-    fig = Figure(figsize=(9.0, 11.6))
+    height, gap, top = 0.88, 0.46, 14.5
+    bottom = top - len(LAYERS) * (height + gap) + gap - 0.45   # room for the footnote
+    fig = Figure(figsize=(9.0, 0.76 * (14.8 - bottom)))
     ax = fig.add_axes([0, 0, 1, 1])
     ax.set_xlim(0, 10)
-    ax.set_ylim(-0.45, 14.8)
+    ax.set_ylim(bottom, 14.8)
     ax.axis("off")
-    height, gap, top = 0.88, 0.46, 14.5
     for k, (name, modules, below) in enumerate(LAYERS):
         y = top - k * (height + gap) - height
         ax.add_patch(FancyBboxPatch((0.4, y), 9.2, height,
@@ -74,7 +77,7 @@ def draw():
                                         linestyle=(0, (3, 2))))
             ax.text(1.85, (ya + yb) / 2, below, fontsize=9, style="italic",
                     va="center", ha="left", color="#444444")
-    ax.text(0.4, -0.3, "solid arrow: imports and calls down;  dashed arrow: what the lower "
+    ax.text(0.4, bottom + 0.15, "solid arrow: imports and calls down;  dashed arrow: what the lower "
             "layer hands up (label). Each layer imports only layers below it.",
             fontsize=8.5, color="#555555", ha="left", va="bottom")
     fig.savefig(OUT, metadata={"Date": None})
