@@ -556,8 +556,9 @@ def _study_parsers(sub):
                                    "the study failed.")
     gsub = g.add_subparsers(dest="study_command", required=True, metavar="COMMAND")
     r = gsub.add_parser("run", help="run a study file, or what is missing of it",
-                        description="Run the study of a TOML file ([grid] or [[scene]] "
-                                    "tables and [run]) into a folder: only what is "
+                        description="Run the study of a TOML file ([grid], [[grid]] "
+                                    "or [[scene]] tables and [run]) into a folder: only "
+                                    "what is "
                                     "missing (finished runs are kept, interrupted ones "
                                     "continued, failed ones retried).")
     r.add_argument("file", help="study TOML file (examples/paper/quick.toml)")
@@ -572,9 +573,10 @@ def _study_parsers(sub):
                             "must see DIR at the same path")
     r.add_argument("--no-progress", action="store_true",
                    help="no lines on stderr for finished runs")
-    st = gsub.add_parser("status", help="runs done, incomplete, failed",
+    st = gsub.add_parser("status", help="runs done, running, incomplete, failed",
                          description="How many runs of the study in DIR are done, "
-                                     "running or incomplete, not started and failed, "
+                                     "running, incomplete (interrupted), not started and "
+                                     "failed, "
                                      "with the names of those not done.")
     st.add_argument("dir", help="the study's folder (study run --out)")
     sm = gsub.add_parser("summary", help="the study's table: one row per scene",

@@ -196,11 +196,13 @@ def _keep_measured_targets(checked):
     those. ``checked``: (configuration, observables) per scene."""
     for name in checked[0][0]["target_error"] or {}:
         if not any(measurable(name, obs) for _, obs in checked):
+            measured = ", ".join(names_of(checked[0][1]))
             raise ParameterError(f"target_error names {name}, which the runs do not "
-                                 f"measure; they measure: {', '.join(names_of(checked[0][1]))}")
+                                 f"measure; they measure: {measured}")
     for cfg, obs in checked:
         if cfg["target_error"]:
-            cfg["target_error"] = {name: error for name, error in cfg["target_error"].items()
+            cfg["target_error"] = {name: error
+                                   for name, error in cfg["target_error"].items()
                                    if measurable(name, obs)} or None
 
 
@@ -959,6 +961,6 @@ class StudyResults:
             writer.writerows(self.rows)
 
 
-__all__ = ["INDEX", "Study", "StudyResults", "connect", "estimated_cost", "exit_with_parent",
-           "import_observables", "load_study", "move_aside", "new_run", "run_status",
+__all__ = ["INDEX", "Study", "StudyResults", "connect", "estimated_cost",
+           "exit_with_parent", "import_observables", "load_study", "move_aside", "new_run", "run_status",
            "run_task", "scene_name", "study_status"]

@@ -483,7 +483,7 @@ def test_the_study_files_of_the_docs(tmp_path):
     root = os.path.join(os.path.dirname(__file__), "..")
     text = open(os.path.join(root, "docs", "studies.md")).read()
     blocks = [textwrap.dedent(b) for b in re.findall(r"```toml\n(.*?)```", text, re.S)]
-    assert len(blocks) == 2
+    assert len(blocks) == 3
     with open(os.path.join(root, "examples", "paper", "quick.toml"), "rb") as f:
         assert tomllib.loads(blocks[0]) == tomllib.load(f)   # the docs show quick.toml
     for k, block in enumerate(blocks):
