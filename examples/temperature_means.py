@@ -33,7 +33,7 @@ for phi, e in ((0.7, 0.7), (0.5, 0.8)):
     sums = temperature.slab_series()
     print(f"area fraction {phi}, e {e} (cut {cut} samples)")
     for mean in ("run", "snapshot", "imposed"):
-        tx, ty, tw = temperature_series(sums, scene.shape, mean, cut)
+        tx, ty, tw = temperature_series(sums, scene, mean, cut)
         pxx = kinetic_stress_series(sums, scene.shape, temperature.area, mean, cut)[0]
         values = {"T_x": tx, "T_y": ty, "T_w": tw, "T": (tx + ty + tw) / 3, "P_kin_xx": pxx}
         print(f"  {mean:9s}", "  ".join(f"{k} {mean_with_error(v, cut)}"

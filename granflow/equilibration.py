@@ -62,9 +62,8 @@ def probe(state, scene):
     slab means; S the modulus of the snapshot's mean of exp(2 i theta), 0 for bodies
     without orientation)."""
     tx, ty, tw = temperatures(state, scene, mean="snapshot")
-    oriented = scene.shape.oriented
-    t = total_temperature(tx, ty, tw, oriented)
-    if not oriented:
+    t = total_temperature(tx, ty, tw, scene.spinning)
+    if not scene.shape.oriented:
         return t, 0.0
     th = 2.0 * np.asarray(state.angles)
     return t, math.hypot(float(np.mean(np.cos(th))), float(np.mean(np.sin(th))))

@@ -21,8 +21,8 @@ number fractions rounded to whole bodies, deterministic); the box is sized from 
 of the bodies' areas; the lattice is the one whose sites keep every pair of species
 apart (each site could hold any species), and the species are dealt to the sites at
 random. Each body's velocity is Maxwellian for its own mass (spin for its own moment
-of inertia, oriented species only), scaled together so that the mixture is at T = 1
-with zero total momentum.
+of inertia, species that spin only, ``Scene.spins``), scaled together so that the
+mixture is at T = 1 with zero total momentum.
 """
 
 import math
@@ -85,8 +85,8 @@ def _lattice(shape, n, side):
 
 def _thermal_velocities(scene, state, rng, temperature=1.0):
     """Maxwellian velocities at T, zero peculiar momentum, plus the shear flow; Maxwellian
-    spins for oriented bodies (``Shape.oriented``), none for the others, whose spin no
-    smooth collision can change."""
+    spins for bodies with a rotational degree of freedom (``Scene.spins``), none for the
+    others (smooth disks), whose spin no collision can change."""
     shape, boundary = scene.shape, scene.boundary
     n = state.n
     if isinstance(shape, Species):
@@ -97,7 +97,7 @@ def _thermal_velocities(scene, state, rng, temperature=1.0):
     v *= math.sqrt(2.0 * n * temperature / (shape.mass * np.sum(v ** 2)))
     v[:, 0] += boundary.streaming_velocity(state.positions[:, 1], state.box)
     state.velocities = v
-    if shape.oriented:
+    if scene.spinning:
         w = rng.normal(size=n)
         w *= math.sqrt(n * temperature / (shape.moment_of_inertia * np.sum(w ** 2)))
         state.angular_velocities = w
@@ -108,8 +108,8 @@ def _thermal_velocities(scene, state, rng, temperature=1.0):
 def _thermal_mixture(scene, state, rng, temperature):
     """``_thermal_velocities`` for a mixture: v_i ~ N(0, T / m_i) per component, the
     mass-weighted mean removed (zero momentum), then scaled so that sum m v^2 = 2 n T;
-    spins ~ N(0, T / I_i) for the bodies of oriented species, scaled so that
-    sum I w^2 = n_oriented T, 0 for the others."""
+    spins ~ N(0, T / I_i) for the bodies of species that spin (``Scene.spins``), scaled
+    so that sum I w^2 = n_spinning T, 0 for the others."""
     shape, n = scene.shape, state.n
     m = body_masses(shape, state.species)
     v = rng.normal(size=(n, 2)) / np.sqrt(m)[:, None]
@@ -117,13 +117,13 @@ def _thermal_mixture(scene, state, rng, temperature):
     v *= math.sqrt(2.0 * n * temperature / float(np.sum(m[:, None] * v ** 2)))
     v[:, 0] += scene.boundary.streaming_velocity(state.positions[:, 1], state.box)
     state.velocities = v
-    oriented = np.array([s.oriented for s in shape.members])[state.species]
+    spinning = np.array(scene.spins)[state.species]
     w = np.zeros(n)
-    if oriented.any():
-        inertia = body_inertias(shape, state.species)[oriented]
-        w[oriented] = rng.normal(size=int(oriented.sum())) / np.sqrt(inertia)
-        w[oriented] *= math.sqrt(oriented.sum() * temperature
-                                 / float(np.sum(inertia * w[oriented] ** 2)))
+    if spinning.any():
+        inertia = body_inertias(shape, state.species)[spinning]
+        w[spinning] = rng.normal(size=int(spinning.sum())) / np.sqrt(inertia)
+        w[spinning] *= math.sqrt(spinning.sum() * temperature
+                                 / float(np.sum(inertia * w[spinning] ** 2)))
     state.angular_velocities = w
 
 

@@ -30,6 +30,7 @@ from .config import describe
 from .errors import GranflowError
 from .io import load
 from .io.read import stored_state
+from .observables.kinematics import area_fraction
 
 TEMPERATURE = "m D$^2$/$\\tau^2$"
 STRESS = "m/$\\tau^2$"
@@ -72,8 +73,7 @@ def _save(fig, out):
 
 
 def _scene_title(scene, state):
-    phi = state.n * scene.shape.area / float(np.prod(state.box))
-    return describe(scene, state.n, phi)
+    return describe(scene, state.n, area_fraction(scene, state))
 
 
 def _clock(scene):

@@ -7,6 +7,7 @@ from .boundaries import Boundary
 from .errors import ParameterError
 from .rules import CollisionRule
 from .shapes import Shape
+from .shapes.species import members
 
 
 def _check(kind, cls):
@@ -53,6 +54,24 @@ class Scene:
                 "scenes compile no rotation): use a rotating shape (rough disks are "
                 "granflow.FusedDisks.dumbbell(0.0)), or set smooth = True on a rule "
                 "whose impulse is always along the normal")
+
+    @property
+    def spins(self):
+        """Per species (one entry for a plain shape): do its bodies have a rotational
+        degree of freedom, tuple of bool. True when the shape rotates
+        (``type(shape).rotating``) and either is oriented (collisions exert torque on a
+        dumbbell) or the rule is not smooth (a rough rule spins even a disk); a smooth
+        disk's spin never changes, so it is no degree of freedom. The observables count
+        T_omega, omega' and <omega> over exactly these bodies, and ``initial_state``
+        gives them Maxwellian spins."""
+        rotating = type(self.shape).rotating
+        return tuple(rotating and (m.oriented or not self.rule.smooth)
+                     for m in members(self.shape))
+
+    @property
+    def spinning(self):
+        """True if any body has a rotational degree of freedom (``spins``)."""
+        return any(self.spins)
 
     def to_dict(self):
         """JSON-able description of the three components.

@@ -171,6 +171,13 @@ def test_dumbbells_with_20_percent_disks(tmp_path):
     assert t["T"].value == pytest.approx(expected, rel=0.02)
     back = gf.load(tmp_path / "mix.h5")
     assert back["T[1]"].value == res["T[1]"].value and back["S[0]"].value == res["S[0]"].value
+    # <omega> is over the bodies that spin (the dumbbells), not the smooth disks' zeros
+    assert scene.spins == (True, False)
+    mean_spin = gf.observables.MeanAngularVelocity()
+    mean_spin.start(scene, end)
+    mean_spin.sample(end)
+    assert mean_spin.series()["omega_mean"][0] == pytest.approx(
+        end.angular_velocities[end.species == 0].mean(), rel=1e-12)
 
 
 def test_run_file_round_trip_and_resume_bit_for_bit(tmp_path):
@@ -264,8 +271,9 @@ def test_equipartition_between_species_of_different_masses(bidisperse_state):
     the finite-N bias of a microcanonical system with fixed total momentum (relative
     order 1/N, < 0.02 here)."""
     scene, state = bidisperse_state
-    sim = gf.Simulation(scene, state, observables=[gf.observables.GranularTemperature()])
-    sim.run(strain=30, equilibrate=2, sample_every=0.2, progress=False)
+    sim = gf.Simulation(scene, state, observables=[gf.observables.GranularTemperature(),
+                                                   gf.observables.Profiles()])
+    res = sim.run(strain=30, equilibrate=2, sample_every=0.2, progress=False)
     temperature = sim.observables[0]
     cut = temperature.resolve_cut()
     series = temperature.derived_series(cut)
@@ -273,3 +281,10 @@ def test_equipartition_between_species_of_different_masses(bidisperse_state):
     assert abs(diff.value) <= 4.0 * diff.error + 0.02, diff
     t0 = mean_with_error(series["T[0]"], cut)
     assert t0.value == pytest.approx(1.0, abs=0.1)
+    # the profiles weigh each body by its own mass: the slabs' T average to the box's
+    # (12 bodies per slab, equal on average: within 3 %; one mean mass for all would
+    # give (m_0 + m_1)(1/m_0 + 1/m_1) / 4 = 1.118 times it)
+    profile_t = res.observables["profiles"]["T"].value
+    assert np.mean(profile_t) == pytest.approx(res["T"].value, rel=0.03)
+    assert np.mean(res.observables["profiles"]["area_fraction"].value) == \
+        pytest.approx(PHI, rel=1e-9)

@@ -3,7 +3,8 @@
 Counter-clockwise positive: a fluid element in the shear flow v_x = shear_rate y
 rotates at -shear_rate / 2. ``omega_scaled`` = <omega> / (-shear_rate / 2) is 1 for
 bodies turning with the fluid (nan without shear). The spread across the channel is in
-``Profiles``.
+``Profiles``. The mean is over the bodies that spin (``Scene.spins``: all of them but a
+mixture's smooth disks, whose spin no collision changes).
 """
 
 import math
@@ -26,12 +27,19 @@ class MeanAngularVelocity(Observable):
     renamed_series = {"omega": "omega_mean"}
 
     def applies_to(self, scene):
-        """Only bodies with an orientation (``Shape.oriented``)."""
-        return scene.shape.oriented
+        """Only bodies with a rotational degree of freedom (``Scene.spins``)."""
+        return scene.spinning
+
+    def start(self, scene, state):
+        super().start(scene, state)
+        spins = np.array(scene.spins)
+        self._spinning = None if spins.all() else spins[np.asarray(state.species)]
 
     def sample(self, state):
         super().sample(state)
         omega = np.asarray(state.angular_velocities, dtype=float)
+        if self._spinning is not None:
+            omega = omega[self._spinning]
         self._record(omega_mean=float(omega.sum()) / len(omega))
 
     def result(self, cut="auto"):

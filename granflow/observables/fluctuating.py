@@ -80,5 +80,5 @@ class SlabObservable(Observable):
         chosen = [s[k] for k in (keys if keys is not None else s) if s[k].ndim == 1]
         slab = self.slab_series()
         if slab:
-            chosen.extend(temperature_series(slab, self.scene.shape, "snapshot"))
+            chosen.extend(temperature_series(slab, self.scene, "snapshot"))
         return statistics.resolve_cut(cut, *chosen)

@@ -36,10 +36,11 @@ Mixtures (a ``Species`` shape): the sums are also recorded per species, under th
 that species' own means (the same three choices of ``mean``). Species k has
 T_x[k] = m_k <v'_x^2>_k, ... (``species_temperatures``); the mixture's T_x, T_y are
 their averages weighted by each species' degrees of freedom (the mean of m v'^2 over
-all bodies), T_omega that over the oriented species, and T the kinetic energy of the
-fluctuations per degree of freedom, (n (T_x + T_y) + n_o T_omega) / (2 n + n_o), n_o
-the bodies of oriented species (the paper's (T_x + T_y + T_omega) / 3 when all are
-oriented). The kinetic stress sums m_k over the species.
+all bodies), T_omega that over the species whose bodies spin (``Scene.spins``: oriented
+bodies, or any rotating body under a rule that is not smooth), and T the kinetic energy
+of the fluctuations per degree of freedom, (n (T_x + T_y) + n_o T_omega) / (2 n + n_o),
+n_o the bodies that spin (the paper's (T_x + T_y + T_omega) / 3 when all do). The
+kinetic stress sums m_k over the species.
 """
 
 import math
@@ -180,21 +181,20 @@ def _temperature_parts(series, shape, mean, cut):
             shape.moment_of_inertia * f["ww"].sum(axis=1) / dof_w, dof, dof_w)
 
 
-def species_temperatures(series, shape, mean, cut=0):
+def species_temperatures(series, scene, mean, cut=0):
     """A mixture's temperatures per sample (module docstring): dict with, for each
-    species k, ``Tx[k]``, ``Ty[k]``, ``Tw[k]`` (oriented species only) and ``T[k]``,
-    and the mixture's ``Tx``, ``Ty``, ``Tw`` and ``T``."""
+    species k, ``Tx[k]``, ``Ty[k]``, ``Tw[k]`` (species that spin only,
+    ``Scene.spins``) and ``T[k]``, and the mixture's ``Tx``, ``Ty``, ``Tw`` and ``T``."""
     out = {}
     parts = []
-    for k, member in enumerate(shape.members):
+    for k, (member, spins) in enumerate(zip(scene.shape.members, scene.spins)):
         tx, ty, tw, dof, dof_w = _temperature_parts(species_part(series, k), member, mean,
                                                     cut)
-        oriented = member.oriented
-        parts.append((tx, ty, tw, dof, dof_w, oriented))
+        parts.append((tx, ty, tw, dof, dof_w, spins))
         out[f"Tx[{k}]"], out[f"Ty[{k}]"] = tx, ty
-        if oriented:
+        if spins:
             out[f"Tw[{k}]"] = tw
-        out[f"T[{k}]"] = total_temperature(tx, ty, tw, oriented)
+        out[f"T[{k}]"] = total_temperature(tx, ty, tw, spins)
     dof = sum(p[3] for p in parts)
     out["Tx"] = sum(p[0] * p[3] for p in parts) / dof
     out["Ty"] = sum(p[1] * p[3] for p in parts) / dof
@@ -205,12 +205,13 @@ def species_temperatures(series, shape, mean, cut=0):
     return out
 
 
-def temperature_series(series, shape, mean, cut=0):
-    """(T_x, T_y, T_omega) per sample (1D arrays): m sum v'_x^2 / dof, m sum v'_y^2 /
-    dof, I sum omega'^2 / dof_omega (dof_omega = N - 1 about each snapshot's mean, else
-    N); a mixture's (``species_temperatures``)."""
+def temperature_series(series, scene, mean, cut=0):
+    """(T_x, T_y, T_omega) per sample (1D arrays) of ``scene``'s bodies: m sum v'_x^2 /
+    dof, m sum v'_y^2 / dof, I sum omega'^2 / dof_omega (dof_omega = N - 1 about each
+    snapshot's mean, else N); a mixture's (``species_temperatures``)."""
+    shape = scene.shape
     if isinstance(shape, Species):
-        t = species_temperatures(series, shape, mean, cut)
+        t = species_temperatures(series, scene, mean, cut)
         return t["Tx"], t["Ty"], t["Tw"]
     f = fluctuation_sums(series, mean, cut)
     n = f["n"].sum(axis=1)
@@ -246,23 +247,24 @@ def temperatures(state, scene, bins=10, mean="snapshot"):
         sums.update(species_slab_sums(w, omega, b, bins, 2, state.species,
                                       scene.shape.n_species))
     sums = {k: v[None, :] for k, v in sums.items()}
-    tx, ty, tw = temperature_series(sums, scene.shape, mean)
+    tx, ty, tw = temperature_series(sums, scene, mean)
     return float(tx[0]), float(ty[0]), float(tw[0])
 
 
-def scene_total_temperature(series, shape, mean, cut=0):
-    """T per sample: ``total_temperature`` of ``temperature_series``, or a mixture's
-    (``species_temperatures``)."""
-    if isinstance(shape, Species):
-        return species_temperatures(series, shape, mean, cut)["T"]
-    return total_temperature(*temperature_series(series, shape, mean, cut), shape.oriented)
+def scene_total_temperature(series, scene, mean, cut=0):
+    """T per sample of ``scene``'s bodies: ``total_temperature`` of
+    ``temperature_series``, or a mixture's (``species_temperatures``)."""
+    if isinstance(scene.shape, Species):
+        return species_temperatures(series, scene, mean, cut)["T"]
+    return total_temperature(*temperature_series(series, scene, mean, cut),
+                             scene.spinning)
 
 
-def total_temperature(tx, ty, tw, oriented=True):
-    """The paper's T = (T_x + T_y + T_omega) / 3; (T_x + T_y) / 2 for bodies that are not
-    oriented (``Shape.oriented`` False: a smooth disk has no rotational degree of
-    freedom that collisions reach)."""
-    if oriented:
+def total_temperature(tx, ty, tw, spins=True):
+    """The paper's T = (T_x + T_y + T_omega) / 3; (T_x + T_y) / 2 for bodies without a
+    rotational degree of freedom (``Scene.spins`` False: a smooth disk, whose spin no
+    collision changes)."""
+    if spins:
         return (tx + ty + tw) / 3.0
     return (tx + ty) / 2.0
 

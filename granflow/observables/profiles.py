@@ -8,12 +8,18 @@ slab area A_b = lx ly / slabs):
     v_x_b = <sum_b v_x> / <n_b>       (lab frame: the shear profile itself)
     omega_b = <sum_b omega> / <n_b>
     T_x,b = <sum_b m v'_x^2> / <dof_b>,  T_y,b likewise,  T_omega,b = <sum_b I omega'^2> / <n_b>
-    T_b = (T_x,b + T_y,b + T_omega,b) / 3   ((T_x,b + T_y,b) / 2 for bodies that are
-                                              not oriented, which have no omega profiles)
+    T_b = (T_x,b + T_y,b + T_omega,b) / 3   ((T_x,b + T_y,b) / 2 for bodies that do
+                                              not spin, ``Scene.spins``: no omega profiles)
 
 with v' and omega' as in ``kinematics`` (by default about the run's mean profile and
 mean angular velocity; dof_b = n_b, or n_b - 1 about each snapshot's slab means), as
 ratios of time averages, so empty slabs do no harm.
+
+In a mixture (a ``Species`` shape) the sums run over the species, each body with its own
+mass, inertia and area and each species' fluctuations about its own means; omega and
+T_omega are over the bodies that spin (``Scene.spins``), and where some do not, T_b is
+the fluctuation energy per degree of freedom, (sum m v'^2 + sum I omega'^2) /
+(2 dof_b + n_spinning,b), as for the whole box (``kinematics``).
 
 Stress per slab, positive in compression: kinetic part <sum_b m v'_a v'_b> <n_b> /
 (<dof_b> A_b); collisional part: each collision's r_a J_b / (A_b t) is split half and
@@ -34,7 +40,7 @@ from ..shapes.species import Species, body_masses
 from .base import ANGULAR_VELOCITY, LENGTH, STRESS, TEMPERATURE, VELOCITY
 from .collisional import heights_at_collisions
 from .fluctuating import SlabObservable
-from .kinematics import fluctuation_sums, slab_index
+from .kinematics import fluctuation_sums, slab_index, species_part
 from .shared import ensure
 
 STRESS_COMPONENTS = ("xx", "xy", "yx", "yy")
@@ -99,19 +105,37 @@ class Profiles(SlabObservable):
         pressure = (s["cxx"] + s["cyy"]).sum(axis=1)
         return max(super().resolve_cut(cut, keys=[]), statistics.resolve_cut(cut, pressure))
 
+    def _kinetic_sums(self, cut):
+        """(samples, slabs) sums over the species (one for a plain shape), each species'
+        fluctuations about its own means (``kinematics``): ``n`` bodies, ``dof``, ``a``
+        their area, ``kxx``, ``kxy``, ``kyy`` the sums of m v'_a v'_b with each body's
+        mass, and over the bodies that spin (``Scene.spins``) ``nw`` their number, ``w``
+        the sum of omega and ``kww`` that of I omega'^2."""
+        scene, slab = self.scene, self.slab_series()
+        if isinstance(scene.shape, Species):
+            groups = [(member, spins, species_part(slab, k)) for k, (member, spins)
+                      in enumerate(zip(scene.shape.members, scene.spins))]
+        else:
+            groups = [(scene.shape, scene.spinning, slab)]
+        out = {}
+        for member, spins, sums in groups:
+            f = fluctuation_sums(sums, self.mean, cut)
+            on = 1.0 if spins else 0.0
+            part = {"n": f["n"], "dof": f["dof"], "a": member.area * f["n"],
+                    "kxx": member.mass * f["xx"], "kxy": member.mass * f["xy"],
+                    "kyy": member.mass * f["yy"], "nw": on * f["n"], "w": on * sums["om1"],
+                    "kww": on * member.moment_of_inertia * f["ww"]}
+            for key, value in part.items():
+                out[key] = out[key] + value if key in out else value
+        return out
+
     def result(self, cut="auto"):
         self._check_samples()
         c = self.resolve_cut(cut)
-        shape = self.scene.shape
-        m, inertia = shape.mass, shape.moment_of_inertia
-        f = fluctuation_sums(self.slab_series(), self.mean, c)
-        s = {**self.series(), "n": f["n"], "dof": f["dof"], "w": self.slab_series()["om1"],
-             "kxx": m * f["xx"], "kxy": m * f["xy"], "kyy": m * f["yy"],
-             "kww": inertia * f["ww"]}
+        s = {**self.series(), **self._kinetic_sums(c)}
         nb = self.slabs
-        a_body = shape.area
         a_slab = self.slab_area
-        rot = shape.oriented
+        rot = self.scene.spinning
 
         def profile(f, keys):
             ests = [statistics.function_of_means(f, [s[k][:, b] for k in keys], c)
@@ -122,15 +146,19 @@ class Profiles(SlabObservable):
                 all(e.converged for e in ests), any(e.trending for e in ests))
 
         out = {"y": statistics.Estimate(self.centres, np.zeros(nb), self.n_samples, c)}
-        out["area_fraction"] = profile(lambda n: n * a_body / a_slab, ["n"])
+        out["area_fraction"] = profile(lambda a: a / a_slab, ["a"])
         out["v_x"] = profile(lambda v, n: v / n, ["vx", "n"])
         out["T_x"] = profile(lambda k, d: k / d, ["kxx", "dof"])
         out["T_y"] = profile(lambda k, d: k / d, ["kyy", "dof"])
         if rot:
-            out["omega"] = profile(lambda w, n: w / n, ["w", "n"])
-            out["T_w"] = profile(lambda k, n: k / n, ["kww", "n"])
-            out["T"] = profile(lambda x, y, w, d, n: (x / d + y / d + w / n) / 3.0,
-                               ["kxx", "kyy", "kww", "dof", "n"])
+            out["omega"] = profile(lambda w, n: w / n, ["w", "nw"])
+            out["T_w"] = profile(lambda k, n: k / n, ["kww", "nw"])
+            if all(self.scene.spins):
+                out["T"] = profile(lambda x, y, w, d, n: (x / d + y / d + w / n) / 3.0,
+                                   ["kxx", "kyy", "kww", "dof", "nw"])
+            else:   # the fluctuation energy per degree of freedom (kinematics)
+                out["T"] = profile(lambda x, y, w, d, n: (x + y + w) / (2.0 * d + n),
+                                   ["kxx", "kyy", "kww", "dof", "nw"])
         else:
             out["T"] = profile(lambda x, y, d: (x / d + y / d) / 2.0, ["kxx", "kyy", "dof"])
         for comp in STRESS_COMPONENTS:

@@ -31,7 +31,8 @@ import attrs
 from ..statistics import function_of_means as fm
 from .collisional import collision_frequency
 from .fluctuating import SlabObservable
-from .kinematics import kinetic_stress_series, restitution, scene_total_temperature
+from .kinematics import (area_fraction, kinetic_stress_series, restitution,
+                         scene_total_temperature)
 from .shared import ensure
 
 KEYS = ("T_phi2_1me2", "nu_over_phi_sqrtT", "p_over_T", "p_over_nu_sqrtT",
@@ -66,8 +67,8 @@ class PaperRatios(SlabObservable):
         s = self.series()
         slab, shape = self.slab_series(), self.scene.shape
         kxx, kxy, kyy = kinetic_stress_series(slab, shape, self.area, self.mean, c)
-        T = scene_total_temperature(slab, shape, self.mean, c)
-        phi = self.n * self.scene.shape.area / self.area
+        T = scene_total_temperature(slab, self.scene, self.mean, c)
+        phi = area_fraction(self.scene, self.last_state)
         e = restitution(self.scene)
         q = 1.0 - e * e if (math.isfinite(e) and e < 1.0) else math.nan
         g = self.scene.boundary.shear_rate

@@ -7,12 +7,14 @@ defines them; degrees of freedom counted, so the estimate is unbiased for m <v'^
     T_x = m <v'_x^2>,  T_y = m <v'_y^2>,  T_omega = I <omega'^2>,
     T = (T_x + T_y + T_omega) / 3.
 
-For bodies that are not oriented (``Shape.oriented`` False: disks) there is no
-rotational temperature: T = (T_x + T_y) / 2 and T_w is not reported. Results also
+For bodies without a rotational degree of freedom (``Scene.spins`` False: smooth disks,
+whose spin no collision changes) there is no rotational temperature: T = (T_x + T_y) / 2
+and T_w is not reported; rough disks (a rotating disk under a rule that is not smooth)
+have one. Results also
 give the anisotropy ratios T_x / T, T_y / T (and T_omega / T) by the delta method.
 
 In a mixture (a ``Species`` shape) it also publishes each species' temperatures,
-``T[k]``, ``Tx[k]``, ``Ty[k]`` and (oriented species) ``Tw[k]``, k the species index
+``T[k]``, ``Tx[k]``, ``Ty[k]`` and (species that spin) ``Tw[k]``, k the species index
 of ``State.species``, each species about its own mean velocities; T, Tx, Ty, Tw are
 then the mixture's (``kinematics.species_temperatures``: T the fluctuation energy per
 degree of freedom). In equilibrium (elastic, no shear) every species has the same T.
@@ -46,11 +48,11 @@ class GranularTemperature(SlabObservable):
         shape = scene.shape
         if isinstance(shape, Species):   # the species' results too (module docstring)
             extra = {}
-            for k, member in enumerate(shape.members):
+            for k, spins in enumerate(scene.spins):
                 extra[f"T[{k}]"] = f"granular temperature of species {k}"
                 extra[f"Tx[{k}]"] = f"m <v'_x^2> of species {k}"
                 extra[f"Ty[{k}]"] = f"m <v'_y^2> of species {k}"
-                if member.oriented:
+                if spins:
                     extra[f"Tw[{k}]"] = f"I <omega'^2> of species {k}"
             self.published = {**type(self).published, **extra}
             self.units = {**type(self).units, **{key: TEMPERATURE for key in extra}}
@@ -59,16 +61,16 @@ class GranularTemperature(SlabObservable):
         """Tx, Ty, (Tw,) T per sample, about the means of the samples after ``cut``
         (and a mixture's per species)."""
         c = self.resolve_cut(cut)
-        shape = self.scene.shape
-        if isinstance(shape, Species):
-            t = species_temperatures(self.slab_series(), shape, self.mean, c)
-            if not shape.oriented:
+        scene = self.scene
+        if isinstance(scene.shape, Species):
+            t = species_temperatures(self.slab_series(), scene, self.mean, c)
+            if not scene.spinning:
                 t.pop("Tw")
             return t
-        tx, ty, tw = temperature_series(self.slab_series(), self.scene.shape, self.mean, c)
-        oriented = self.scene.shape.oriented
-        return {"Tx": tx, "Ty": ty, **({"Tw": tw} if oriented else {}),
-                "T": total_temperature(tx, ty, tw, oriented)}
+        tx, ty, tw = temperature_series(self.slab_series(), scene, self.mean, c)
+        spins = scene.spinning
+        return {"Tx": tx, "Ty": ty, **({"Tw": tw} if spins else {}),
+                "T": total_temperature(tx, ty, tw, spins)}
 
     def result(self, cut="auto"):
         self._check_samples()

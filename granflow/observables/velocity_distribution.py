@@ -5,7 +5,7 @@ and mean angular velocity), the central moments
 
     m_k = <sum_i v'^k> / <N>,   k = 2, 3, 4,
 
-of each component (``x``, ``y``, and ``w`` for oriented bodies) give (delta method
+of each component (``x``, ``y``, and ``w`` for bodies that spin, ``Scene.spins``) give (delta method
 over the per-snapshot sums)
 
     skewness = m_3 / m_2^(3/2),   excess kurtosis = m_4 / m_2^2 - 3,
@@ -23,9 +23,9 @@ kurtosis towards 0 by the factor (1 - 2 / n_b).
 
 In a mixture (a ``Species`` shape) each species has its own width (its temperature
 over its mass): the histograms scale every body's v' by its own species' rms in the
-snapshot (omega' over the bodies of oriented species only), so f is again of unit
+snapshot (omega' over the bodies of species that spin only), so f is again of unit
 variance; each species also has its moments, ``skewness_vx[k]``, ``kurtosis_vx[k]``,
-... (published; ``_w[k]`` for oriented species), about its own means, and its second
+... (published; ``_w[k]`` for species that spin), about its own means, and its second
 moments as temperatures ``T_vx[k]`` = m_k m_2, ``T_vy[k]``, ``T_w[k]`` = I_k m_2 (not
 published: ``Results.observables``).
 """
@@ -74,7 +74,7 @@ class VelocityDistribution(SlabObservable):
 
     @property
     def components(self):
-        return COMPONENTS if self.scene.shape.oriented else COMPONENTS[:2]
+        return self._components_of(self.scene.spinning)
 
     def start(self, scene, state):
         super().start(scene, state)
@@ -84,11 +84,11 @@ class VelocityDistribution(SlabObservable):
         shape = scene.shape
         if isinstance(shape, Species):
             species = np.asarray(state.species)
-            oriented = np.array([m.oriented for m in shape.members])
-            self._mixture = (species, oriented[species], shape.n_species)
+            spins = np.array(scene.spins)
+            self._mixture = (species, spins[species], shape.n_species)
             extra = {}
-            for k, member in enumerate(shape.members):
-                for c in self._components_of(member):
+            for k, member_spins in enumerate(scene.spins):
+                for c in self._components_of(member_spins):
                     name = "w" if c == "w" else "v" + c
                     extra[f"skewness_{name}[{k}]"] = f"skewness of {name} of species {k}"
                     extra[f"kurtosis_{name}[{k}]"] = (f"excess kurtosis of {name} of "
@@ -96,20 +96,21 @@ class VelocityDistribution(SlabObservable):
             self.published = {**type(self).published, **extra}
             self.units = {**type(self).units, **{
                 f"T_{'w' if c == 'w' else 'v' + c}[{k}]": "m D^2 / tau^2"
-                for k, member in enumerate(shape.members)
-                for c in self._components_of(member)}}
+                for k, member_spins in enumerate(scene.spins)
+                for c in self._components_of(member_spins)}}
 
     @staticmethod
-    def _components_of(shape):
-        return COMPONENTS if shape.oriented else COMPONENTS[:2]
+    def _components_of(spins):
+        """The components of bodies that spin (``Scene.spins``) or do not."""
+        return COMPONENTS if spins else COMPONENTS[:2]
 
     def _scaled(self, x):
         """x / rms, each body of a mixture by its own species' rms in this snapshot
-        (omega' of the oriented species' bodies only)."""
-        species, oriented, n_species = self._mixture
+        (omega' of the bodies of species that spin only)."""
+        species, spinning, n_species = self._mixture
         out = []
         for row, values in enumerate(x):
-            keep = oriented if row == 2 else np.ones(len(values), bool)
+            keep = spinning if row == 2 else np.ones(len(values), bool)
             ms = np.bincount(species[keep], weights=values[keep] ** 2,
                              minlength=n_species) / np.maximum(
                                  np.bincount(species[keep], minlength=n_species), 1)
@@ -211,9 +212,10 @@ class VelocityDistribution(SlabObservable):
         """Each species' skewness, kurtosis and temperature m_2 (times its mass or
         moment of inertia), about its own means."""
         out = {}
-        for k, member in enumerate(self.scene.shape.members):
+        scene = self.scene
+        for k, (member, spins) in enumerate(zip(scene.shape.members, scene.spins)):
             scales = {"x": member.mass, "y": member.mass, "w": member.moment_of_inertia}
-            out.update(self._moments(species_part(slab, k), self._components_of(member),
+            out.update(self._moments(species_part(slab, k), self._components_of(spins),
                                      c, f"[{k}]", scales))
         return out
 

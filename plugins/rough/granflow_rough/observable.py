@@ -1,9 +1,9 @@
 """``SpinTemperature``: translational and rotational temperatures of bodies that spin.
 
-granflow's ``GranularTemperature`` reports T_omega only for ``Shape.oriented`` shapes,
-and a disk (``FusedDisks.dumbbell(0.0)``) is not oriented: with smooth collisions its
-spin never changes, with a rough rule it is a degree of freedom like the others. This
-observable reports, per snapshot and for any shape (units m D^2 / tau^2),
+granflow's ``GranularTemperature`` gives T_omega about the run's mean spin and the
+mean velocity profile in slabs (for rough disks too: ``Scene.spins``). This observable
+reports the quantities of cooling theory, about each snapshot's means, per snapshot and
+for any shape (units m D^2 / tau^2),
 
     T_tr  = m <|v - u(y)|^2> / 2     (per translational degree of freedom; u the
                                       boundary's streaming profile, the mean removed)

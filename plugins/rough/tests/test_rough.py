@@ -182,12 +182,9 @@ def test_beta_minus_one_is_the_built_in_impulse_bit_for_bit(data, e):
 # --- runs ---------------------------------------------------------------------------
 
 def spun(scene, n, phi, seed):
-    """initial_state with Maxwellian spins at T_rot = 1 (disks are not ``oriented``, so
-    initial_state gives them none)."""
-    state = gf.initial_state(scene, n, phi, seed=seed, melt=0.0)
-    w = np.random.default_rng(seed).normal(size=n)
-    state.angular_velocities = w / math.sqrt(scene.shape.moment_of_inertia)
-    return state
+    """initial_state without the melt: Maxwellian velocities and, the bodies having a
+    rotational degree of freedom under a rough rule (``Scene.spins``), spins."""
+    return gf.initial_state(scene, n, phi, seed=seed, melt=0.0)
 
 
 def test_smooth_rough_rule_runs_bit_for_bit_like_normal_restitution():
@@ -276,13 +273,39 @@ def test_files_name_the_rule_and_the_registry_rebuilds_it():
 
 def test_rough_disks_need_the_fused_disk():
     """gf.Disk compiles no rotation: a rough rule on it would change velocities and
-    leave spins frozen. The rotating disk is FusedDisks.dumbbell(0.0), which granflow
-    does not count as oriented (no T_omega in GranularTemperature)."""
+    leave spins frozen. The rotating disk is FusedDisks.dumbbell(0.0): not oriented (its
+    angle means nothing), but under a rough rule its spin is a degree of freedom."""
     assert gf.Disk.rotating is False
     with pytest.raises(gf.ParameterError, match="does not rotate"):
         gf.Scene(gf.Disk(), RoughRestitution(0.9, 0.5), gf.Periodic())
     assert type(DISK).rotating is True and not DISK.oriented
     assert DISK.moment_of_inertia == pytest.approx(DISK.mass / 8.0)  # q = 1/2
+    assert gf.Scene(DISK, RoughRestitution(0.9, 0.5), gf.Periodic()).spins == (True,)
+    assert gf.Scene(DISK, gf.NormalRestitution(0.9), gf.Periodic()).spins == (False,)
+    assert gf.Scene(DUMBBELL, gf.NormalRestitution(0.9), gf.Periodic()).spins == (True,)
+
+
+def test_granflow_measures_the_spin_of_sheared_rough_disks():
+    """Rough disks under shear: initial_state spins them at T_omega = 1, and granflow's
+    own observables count the spin - T_omega in GranularTemperature (about the run's
+    mean spin) equals the plugin's T_rot (about each snapshot's mean) within 3 sigma
+    plus the O(1/N) difference of the two means; <omega> in MeanAngularVelocity
+    applies and is the mean of omega; T = (T_x + T_y + T_omega) / 3."""
+    scene = gf.Scene(DISK, RoughRestitution(0.8, 0.6), gf.LeesEdwards(1.0))
+    state = gf.initial_state(scene, 100, 0.4, seed=2)
+    inertia = DISK.moment_of_inertia
+    assert inertia * np.mean(state.angular_velocities ** 2) == pytest.approx(1.0)
+    observables = gf.observables.paper(scene) + [SpinTemperature()]
+    assert "angular_velocity" in [o.name for o in observables]
+    res = gf.Simulation(scene, state).run(strain=30, equilibrate=5, sample_every=0.25,
+                                          observables=observables, progress=False)
+    tw, t_rot = res["Tw"], res["T_rot"]
+    assert tw.value > 0.1 * res["T"].value                      # the spin was measured
+    assert abs(tw.value - t_rot.value) < 3 * tw.error + 2 * tw.value / 100
+    assert res["T"].value == pytest.approx(
+        (res["Tx"].value + res["Ty"].value + tw.value) / 3.0, rel=1e-9)
+    # rough disks in shear turn with the fluid, <omega> near -shear_rate / 2
+    assert 0.5 < res["omega_scaled"].value < 1.5
 
 
 # --- the observable -----------------------------------------------------------------
