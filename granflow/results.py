@@ -52,21 +52,32 @@ def locate(name, observables):
     return observable, key if dot else name, ""
 
 
-def names_of(observables):
-    """The public names ``observables`` publish, for messages: every key they declare,
-    and "<name>[.<key>]" for each observable that does not declare its keys."""
-    return ([key for o in observables if _publishes(o) for key in o.published]
+def names_of(observables, scene=None):
+    """The public names ``observables`` publish, for messages: every key they declare
+    (with those they add in ``scene``, ``Observable.species_results``), and
+    "<name>[.<key>]" for each observable that does not declare its keys."""
+    return ([key for o in observables if _publishes(o) for key in _declared(o, scene)]
             + [f"{o.name}[.<key>]" for o in observables if not _publishes(o)])
 
 
-def measurable(name, observables):
+def measurable(name, observables, scene=None):
     """Whether ``observables`` (a list) publish the result ``name``: a key one of them
-    declares, or "<name>" / "<name>.<key>" of one that does not declare its keys
-    (known only once it has results)."""
-    if any(_publishes(o) and name in o.published for o in observables):
+    declares (or adds in ``scene``, such as a mixture's ``T[1]``), or "<name>" /
+    "<name>.<key>" of one that does not declare its keys (known only once it has
+    results)."""
+    if any(_publishes(o) and name in _declared(o, scene) for o in observables):
         return True
     observable = name.partition(".")[0]
     return any(o.name == observable and not _publishes(o) for o in observables)
+
+
+def _declared(observable, scene):
+    """The keys ``observable`` declares: ``published``, and in ``scene`` its
+    ``species_results``."""
+    keys = dict(observable.published)
+    if scene is not None:
+        keys.update(observable.species_results(scene))
+    return keys
 
 
 def check_names(observables):

@@ -48,6 +48,7 @@ from .equilibration import EQUILIBRATE_CAP, EQUILIBRATE_CHUNK, EQUILIBRATE_MIN
 from .errors import NoSteadyStateWarning, ParameterError
 from .observables import paper
 from .observables.driver import observe_interval
+from .observables.kinematics import area_fraction
 from .progress import ProgressBar
 from .results import Results, check_names, measurable, names_of
 from .stopping import (estimates_so_far, target_check_due, target_held, target_status,
@@ -165,15 +166,16 @@ class Run:
         check_names(observables)
         for o in observables:
             if not o.applies_to(simulation.scene):
+                why = (o.applies_to.__doc__ or "").strip().splitlines()[0:1]
                 raise ParameterError(
-                    f"{type(o).__name__} does not apply to this scene ({simulation.scene.shape!r}"
-                    " has no orientation): leave it out (observables.paper(scene) "
-                    "chooses those that apply)")
+                    f"{type(o).__name__} does not apply to this scene "
+                    f"({simulation.scene.shape!r}, {type(simulation.scene.rule).__name__}"
+                    f"{': ' + why[0] if why else ''}): leave it out "
+                    "(observables.paper(scene) chooses those that apply)")
         self.simulation = simulation
         state = simulation.state   # the number of bodies and the box stay as they are
         self.n_bodies = state.n
-        self.area_fraction = state.n * simulation.scene.shape.area / float(
-            state.box[0] * state.box[1])
+        self.area_fraction = area_fraction(simulation.scene, state)
         self.observables = list(observables)
         self.settings = settings
         self.progress = RunProgress() if progress is None else progress
@@ -183,11 +185,12 @@ class Run:
 
     # -- settings ---------------------------------------------------------------------
     def _check_targets(self):
+        scene = self.simulation.scene
         for name in self.settings.target_error:
-            if not measurable(name, self.observables):
+            if not measurable(name, self.observables, scene):
                 raise ParameterError(f"target_error names {name!r}, which this run does "
                                      "not measure; it measures: "
-                                     f"{', '.join(names_of(self.observables))}")
+                                     f"{', '.join(names_of(self.observables, scene))}")
 
     @property
     def out(self):

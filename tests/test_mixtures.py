@@ -288,3 +288,18 @@ def test_equipartition_between_species_of_different_masses(bidisperse_state):
     assert np.mean(profile_t) == pytest.approx(res["T"].value, rel=0.03)
     assert np.mean(res.observables["profiles"]["area_fraction"].value) == \
         pytest.approx(PHI, rel=1e-9)
+
+
+def test_a_target_error_may_name_a_species_result():
+    """T[1] is known before the run starts (``Observable.species_results``): a run
+    stops on it, relative as T is, and refuses a species that does not exist."""
+    scene = gf.Scene(DUMBBELLS_AND_DISKS, gf.NormalRestitution(0.8), gf.LeesEdwards(1.0))
+    state = gf.initial_state(scene, 60, 0.4, seed=1)
+    with pytest.raises(gf.ParameterError, match=r"names 'T\[2\]'.*T\[1\]"):
+        gf.Simulation(scene, state).run(strain=5, target_error={"T[2]": 0.05},
+                                        progress=False)
+    sim = gf.Simulation(scene, state)
+    res = sim.run(strain=400, equilibrate=5, sample_every=0.2, progress=False,
+                  target_error={"T[1]": 0.04})
+    assert res["T[1]"].error <= 0.04 * res["T[1]"].value
+    assert res.info["strain"] < 400          # it stopped on the target, not the cap

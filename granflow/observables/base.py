@@ -116,6 +116,12 @@ class Observable(abc.ABC):
         self._times = []
         self._durations = []
 
+    def species_results(self, scene):
+        """The results published in ``scene`` beyond the class's ``published``: a
+        mixture's per-species results (key -> description, e.g. ``"T[1]"``); {} by
+        default. Known before the run starts, so a target error may name them."""
+        return {}
+
     def sample(self, state):
         """Record what a synchronised snapshot at the end of an interval shows.
 

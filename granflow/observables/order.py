@@ -65,6 +65,19 @@ class OrientationalOrder(Observable):
         """Only bodies with an orientation (``Shape.oriented``)."""
         return scene.shape.oriented
 
+    def species_results(self, scene):
+        """S[k], theta_p[k], Q_xx[k], Q_xy[k] of each oriented species of a mixture."""
+        extra = {}
+        if not isinstance(scene.shape, Species):
+            return extra
+        for k, member in enumerate(scene.shape.members):
+            if member.oriented:
+                extra.update({f"S[{k}]": f"order parameter of species {k}",
+                              f"theta_p[{k}]": f"director angle of species {k}",
+                              f"Q_xx[{k}]": f"<cos 2 theta> of species {k}",
+                              f"Q_xy[{k}]": f"<sin 2 theta> of species {k}"})
+        return extra
+
     def start(self, scene, state):
         super().start(scene, state)
         self._groups = None
@@ -74,12 +87,7 @@ class OrientationalOrder(Observable):
             kinds = [k for k, m in enumerate(shape.members) if m.oriented]
             species = np.asarray(state.species)
             self._groups = (kinds, np.isin(species, kinds), species)
-            extra = {}
-            for k in kinds:
-                extra.update({f"S[{k}]": f"order parameter of species {k}",
-                              f"theta_p[{k}]": f"director angle of species {k}",
-                              f"Q_xx[{k}]": f"<cos 2 theta> of species {k}",
-                              f"Q_xy[{k}]": f"<sin 2 theta> of species {k}"})
+            extra = self.species_results(scene)
             self.published = {**type(self).published, **extra}
             self.units = {**type(self).units,
                           **{key: ANGLE for key in extra if key.startswith("theta_p")},

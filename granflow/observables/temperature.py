@@ -43,17 +43,22 @@ class GranularTemperature(SlabObservable):
                  "Tx": "m <v'_x^2>", "Ty": "m <v'_y^2>", "Tw": "I <omega'^2>",
                  "Tx_over_T": "T_x / T", "Ty_over_T": "T_y / T", "Tw_over_T": "T_w / T"}
 
-    def start(self, scene, state):
-        super().start(scene, state)
-        shape = scene.shape
-        if isinstance(shape, Species):   # the species' results too (module docstring)
-            extra = {}
+    def species_results(self, scene):
+        """A mixture's T[k], Tx[k], Ty[k] and (species that spin) Tw[k]."""
+        extra = {}
+        if isinstance(scene.shape, Species):
             for k, spins in enumerate(scene.spins):
                 extra[f"T[{k}]"] = f"granular temperature of species {k}"
                 extra[f"Tx[{k}]"] = f"m <v'_x^2> of species {k}"
                 extra[f"Ty[{k}]"] = f"m <v'_y^2> of species {k}"
                 if spins:
                     extra[f"Tw[{k}]"] = f"I <omega'^2> of species {k}"
+        return extra
+
+    def start(self, scene, state):
+        super().start(scene, state)
+        if isinstance(scene.shape, Species):   # the species' results too (module docstring)
+            extra = self.species_results(scene)
             self.published = {**type(self).published, **extra}
             self.units = {**type(self).units, **{key: TEMPERATURE for key in extra}}
 

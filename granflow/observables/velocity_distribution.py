@@ -76,6 +76,18 @@ class VelocityDistribution(SlabObservable):
     def components(self):
         return self._components_of(self.scene.spinning)
 
+    def species_results(self, scene):
+        """A mixture's skewness and kurtosis of each component, per species."""
+        extra = {}
+        if isinstance(scene.shape, Species):
+            for k, member_spins in enumerate(scene.spins):
+                for c in self._components_of(member_spins):
+                    name = "w" if c == "w" else "v" + c
+                    extra[f"skewness_{name}[{k}]"] = f"skewness of {name} of species {k}"
+                    extra[f"kurtosis_{name}[{k}]"] = (f"excess kurtosis of {name} of "
+                                                      f"species {k}")
+        return extra
+
     def start(self, scene, state):
         super().start(scene, state)
         self._running = None
@@ -86,14 +98,7 @@ class VelocityDistribution(SlabObservable):
             species = np.asarray(state.species)
             spins = np.array(scene.spins)
             self._mixture = (species, spins[species], shape.n_species)
-            extra = {}
-            for k, member_spins in enumerate(scene.spins):
-                for c in self._components_of(member_spins):
-                    name = "w" if c == "w" else "v" + c
-                    extra[f"skewness_{name}[{k}]"] = f"skewness of {name} of species {k}"
-                    extra[f"kurtosis_{name}[{k}]"] = (f"excess kurtosis of {name} of "
-                                                      f"species {k}")
-            self.published = {**type(self).published, **extra}
+            self.published = {**type(self).published, **self.species_results(scene)}
             self.units = {**type(self).units, **{
                 f"T_{'w' if c == 'w' else 'v' + c}[{k}]": "m D^2 / tau^2"
                 for k, member_spins in enumerate(scene.spins)
