@@ -58,15 +58,16 @@ def neighbours_within(state, radius):
 
 
 def lifetimes(sim, boundary, r_list, skin, dt, t_end):
-    """Mean list lifetime over the bodies (time units) and the collisions per body per
-    time unit over the same stretch: each body's list is rebuilt at its expiry
-    (module docstring), over ``t_end`` time units sampled every ``dt``."""
+    """Mean list lifetime (time units) and collisions per body per time unit over the
+    same stretch: each body's list is rebuilt at its expiry (module docstring), over
+    ``t_end`` time units sampled every ``dt``. The lifetime is N t_end / rebuilds (the
+    renewal rate, which lists still open at the end do not bias)."""
     state = sim.state
     n = state.n
     rate = boundary.shear_rate
     d = np.zeros((n, 2))
     age = np.zeros(n)
-    lives = []
+    rebuilds = 0
     collisions = 0
     t = 0.0
     while t < t_end:
@@ -79,10 +80,10 @@ def lifetimes(sim, boundary, r_list, skin, dt, t_end):
         age += dt
         t += dt
         expired = np.hypot(d[:, 0], d[:, 1]) + 0.5 * rate * r_list * age >= 0.5 * skin
-        lives.extend(age[expired].tolist())
+        rebuilds += int(np.count_nonzero(expired))
         d[expired] = 0.0
         age[expired] = 0.0
-    return (float(np.mean(lives)) if lives else math.inf), collisions / (n * t)
+    return (n * t / rebuilds if rebuilds else math.inf), collisions / (n * t)
 
 
 def main(argv=None):
