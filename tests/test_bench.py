@@ -44,6 +44,32 @@ def test_missing_yardstick_exits_2_with_one_line(monkeypatch, tmp_path, capsys):
     assert len(err) == 1 and "yardstick not found" in err[0]
 
 
+def test_compare_c_adds_the_neighbour_list_code_on_periodic_cases(tmp_path):
+    """A stand-in run.sh answers 1e6 collisions/s from the cell code and 2e6 from the
+    neighbour-list code (algo=nl), and records the arguments it was given."""
+    calls = tmp_path / "calls"
+    script = tmp_path / "run.sh"
+    script.write_text(
+        f'echo "$@" >> {calls}\n'
+        'rate=1000000; case " $* " in *" algo=nl "*) rate=2000000;; esac\n'
+        'echo "{\\"coll_per_s\\": $rate, \\"events\\": 16, \\"collisions\\": 10}"\n')
+    result = {"collisions_per_s": 5e5, "collisions": 1e6}
+    dumbbells = next(c for c in speed.CASES if c["shape"] != "disk")
+    out = speed._compare_c(script, dumbbells, result)
+    assert out["ratio_to_c"] == 0.5 and out["ratio_to_c_nl"] == 0.25
+    assert "bc=periodic" in calls.read_text().splitlines()[1]
+    assert "ratio 0.250" in speed._line({**dict(dumbbells, collisions=1e6, wall_s=1.0,
+                                                 collisions_per_s=5e5,
+                                                 events_per_collision=2.0,
+                                                 peak_memory_mb=100.0,
+                                                 memory_per_particle_kb=1.0,
+                                                 compile_s=1.0, cached_start_s=0.1),
+                                         **out})
+    sheared = next(c for c in speed.CASES if c["boundary"] == "lees-edwards"
+                   and c["shape"] == "disk")
+    assert "ratio_to_c_nl" not in speed._compare_c(script, sheared, result)  # no LE in nl
+
+
 @pytest.mark.parametrize("argv", [["--case", "nope"], ["--seconds", "0"]])
 def test_bad_arguments_exit_2(argv, capsys):
     assert main(["bench", *argv]) == 2

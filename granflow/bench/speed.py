@@ -24,7 +24,8 @@ peak memory (VmHWM of the child) belong to that case alone:
 docs/performance.md, "Commands") right after each case: the matching disk case, or for
 dumbbells the elastic periodic disks at the same N and area fraction (the dumbbell
 target is stated against those, docs/performance.md, "Targets"), and reports
-granflow / C.
+granflow / C; where that C case is periodic, also granflow / the yardstick's
+neighbour-list code (``run.sh algo=nl``, periodic boxes only).
 
 ``granflow bench accuracy`` is ``granflow.bench.accuracy``; ``granflow bench growth``
 (the growth of the cost per collision from N = 1e3 to 1e6, both sizes timed in
@@ -234,12 +235,15 @@ def yardstick():
     return script
 
 
-def _run_c(script, n, area_fraction, restitution, boundary, collisions):
-    """The C yardstick's JSON result for one disk case, timing about ``collisions``."""
+def _run_c(script, n, area_fraction, restitution, boundary, collisions, algo="cells"):
+    """The C yardstick's JSON result for one disk case, timing about ``collisions``;
+    ``algo`` "cells" (edmd.c) or "nl" (edmd_nl.c, the neighbour-list code: periodic
+    boxes only)."""
     bc = "periodic" if boundary == "periodic" else "le"
     coll = int(min(max(collisions, C_MIN_COLLISIONS), C_MAX_COLLISIONS))
     argv = ["bash", str(script), f"N={n}", f"phi={area_fraction}", f"e={restitution}",
-            f"bc={bc}", f"coll={coll}", f"seed={SEED}"]
+            f"bc={bc}", f"coll={coll}", f"seed={SEED}"] + (["algo=nl"] if algo == "nl"
+                                                           else [])
     proc = subprocess.run(argv, capture_output=True, text=True)
     lines = proc.stdout.strip().splitlines()
     if proc.returncode != 0 or not lines:
@@ -249,16 +253,23 @@ def _run_c(script, n, area_fraction, restitution, boundary, collisions):
 
 
 def _compare_c(script, spec, result):
-    """Keys c_*: the matching C disk case, or C periodic elastic disks for dumbbells."""
+    """Keys c_*: the matching C disk case, or C periodic elastic disks for dumbbells;
+    for a periodic C case also c_nl_* and ratio_to_c_nl, the neighbour-list code's."""
     if spec["shape"] == "disk":
         e, boundary = spec["restitution"], spec["boundary"]
     else:
         e, boundary = 1.0, "periodic"
     c = _run_c(script, spec["n"], spec["area_fraction"], e, boundary, result["collisions"])
-    return {"c_case": f"disks {boundary} e={e:g} N={spec['n']} phi={spec['area_fraction']:g}",
-            "c_collisions_per_s": c["coll_per_s"],
-            "c_events_per_collision": c["events"] / c["collisions"],
-            "ratio_to_c": result["collisions_per_s"] / c["coll_per_s"]}
+    out = {"c_case": f"disks {boundary} e={e:g} N={spec['n']} phi={spec['area_fraction']:g}",
+           "c_collisions_per_s": c["coll_per_s"],
+           "c_events_per_collision": c["events"] / c["collisions"],
+           "ratio_to_c": result["collisions_per_s"] / c["coll_per_s"]}
+    if boundary == "periodic":
+        nl = _run_c(script, spec["n"], spec["area_fraction"], e, boundary,
+                    result["collisions"], algo="nl")
+        out.update(c_nl_collisions_per_s=nl["coll_per_s"],
+                   ratio_to_c_nl=result["collisions_per_s"] / nl["coll_per_s"])
+    return out
 
 
 def _select(args):
@@ -290,6 +301,9 @@ def _line(r):
     if "ratio_to_c" in r:
         text += (f"  C [{r['c_case']}] {r['c_collisions_per_s']:.3g} coll/s: "
                  f"ratio {r['ratio_to_c']:.3f}")
+    if "ratio_to_c_nl" in r:
+        text += (f", neighbour-list C {r['c_nl_collisions_per_s']:.3g} coll/s: "
+                 f"ratio {r['ratio_to_c_nl']:.3f}")
     return text
 
 
