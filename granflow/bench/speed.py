@@ -3,7 +3,7 @@
 One line per case (``--json``: one JSON object per line). Cases: elastic disks in a
 periodic box at area fraction 0.5, N = 1e3 ... 1e6; disks with e = 0.8 under
 Lees-Edwards shear (rate 1), N = 1e3, 1e4; dumbbells L/D = 1 with e = 0.8 under shear,
-N = 1e3, 1e4; and the default scene of ``granflow run``. ``--quick`` keeps N <= 1e4.
+N = 1e3, 1e4, and L/D = 0.5 at N = 1e4; and the default scene of ``granflow run``. ``--quick`` keeps N <= 1e4.
 
 Every measurement runs in its own child process (``python -c``), so timings and the
 peak memory (VmHWM of the child) belong to that case alone:
@@ -72,6 +72,7 @@ CASES = (
     [_case("disk", "periodic", 1.0, n) for n in (1000, 10_000, 100_000, 1_000_000)]
     + [_case("disk", "lees-edwards", 0.8, n) for n in (1000, 10_000)]
     + [_case("dumbbell", "lees-edwards", 0.8, n) for n in (1000, 10_000)]
+    + [_case("dumbbell", "lees-edwards", 0.8, 10_000, aspect=0.5)]
     + [_case("dumbbell", "lees-edwards", DEFAULT_SCENE["restitution"], DEFAULT_SCENE["n"],
              DEFAULT_SCENE["area_fraction"], DEFAULT_SCENE["aspect"], "default-scene")]
 )
