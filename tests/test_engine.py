@@ -135,11 +135,14 @@ def test_lees_edwards_boundary_crossings_by_hand(integrator, velocity, crossings
     x = x0 + vx t - k (offset0 + shear_rate ly t) (mod lx), k = floor((y0 + vy t) / ly);
     the offset is offset0 + shear_rate ly t (mod lx). Computed here by hand; a wrong
     velocity jump, offset or sign is an error of order one. Two disks lx / 2 apart in
-    x moving alike (so they never meet: the log stays empty). Tolerance: positions of
-    size ~100 after ~10 roundings each (~1000 steps for Retrospective): 1e-11."""
+    x moving alike (so they never meet: the log stays empty, and the restitution plays
+    no part; e = 0.8 runs the sheared inelastic disk loops test_trajectories compiles,
+    where e = 1 compiled two Retrospective loops for this test alone). Tolerance:
+    positions of size ~100 after ~10 roundings each (~1000 steps for Retrospective):
+    1e-11."""
     from granflow.integrators import Retrospective
     rate, lx, ly, offset0, duration = 0.7, 12.0, 10.0, 3.25, 9.0
-    scene = _scene(gf.Disk(), 1.0, gf.LeesEdwards(rate))
+    scene = _scene(gf.Disk(), 0.8, gf.LeesEdwards(rate))
     pos = np.array([[2.0, 2.0], [8.0, 2.0]])
     vel = np.array([velocity, velocity])
     state = gf.State(pos, vel, np.zeros(2), np.zeros(2), [lx, ly], shear_offset=offset0)

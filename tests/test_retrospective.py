@@ -33,7 +33,9 @@ def test_elastic_conservation(shape):
     rounding random walk of the exact engine (test_engine), 10 EPS sqrt(collisions) e0,
     not a function of dt. (The engine's own energy_lost is compiled out for e = 1, so
     only the states can tell.) A coarse step (dt = 0.05, several collisions per body
-    per step) is used on purpose.
+    per step) is used on purpose. (The log is not used; recording runs the elastic
+    loops the tests below and test_fast_rotation compile, where record=False compiled
+    one more of each shape for this test alone.)
     """
     scene = _scene(shape)
     state = gf.initial_state(scene, 100, 0.4, seed=7)
@@ -42,7 +44,7 @@ def test_elastic_conservation(shape):
     sim = gf.Simulation(scene, state, Retrospective(0.05, adaptive=False))
     e0 = _energy(scene, sim.state)
     p0 = sim.state.velocities.sum(axis=0) * shape.mass
-    sim.advance(20.0, record=False)
+    sim.advance(20.0)
     c = sim.counters
     st = sim.state
     assert c["collisions"] > 2000
@@ -243,7 +245,7 @@ def test_an_inherited_overlap_does_not_stall_the_halving():
     ck["vel"][:] = [[-0.5, 0.0], [0.5, 0.0]]  # receding
     sim = gf.Simulation.from_checkpoint(scene, ck, integrator)
     assert len(find_overlaps(scene, sim.state)) == 1
-    sim.advance(1.0, record=False)
+    sim.advance(1.0)  # (log unused: the elastic recording loop of the tests above)
     c = sim.counters
     assert c["halvings"] == 0 and c["at_smallest_step"] == 0
     assert c["steps"] == 100 and c["collisions"] == 0

@@ -56,10 +56,12 @@ def test_box_six_bounding_radii(boundary):
     py0 = sim.state.velocities[:, 1].sum()
     e0 = energy(sc, sim.state)
     # 20000 collisions take t = 399 sheared but t = 29127 without shear (0.7 collisions
-    # per time unit): chunks of 0.25 and 10, about 1600 and 2900 overlap checks
+    # per time unit): chunks of 0.25 and 10, about 1600 and 2900 overlap checks. The
+    # log is not used, but recording runs the loop test_trajectories compiles for
+    # elastic sheared dumbbells (record=False compiled one more for this test alone)
     chunk = 0.25 if boundary.sheared else 10.0
     while sim.counters["collisions"] < 20_000:
-        sim.advance(chunk, record=False)
+        sim.advance(chunk)
         assert find_overlaps(sc, sim.state) == []
         # an elastic gas collides at a constant rate; one losing energy would never
         # get there
