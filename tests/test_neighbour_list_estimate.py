@@ -4,6 +4,8 @@ about the bodies of a disk of radius range + s at the number density."""
 
 import math
 
+import pytest
+
 from granflow.bench.engine import neighbour_list_estimate as estimate
 
 
@@ -20,3 +22,10 @@ def test_lists_grow_and_last_longer_with_the_skin(capsys):
     # correlation at this density (11.3 with 2000 bodies)
     expected = 0.5 / (math.pi / 2) * math.pi * 3.5 ** 2
     assert abs(size2 - expected) < 0.15 * expected
+
+
+@pytest.mark.parametrize("argv", [["--n", "1"], ["--dt", "0"], ["--skins", "1", "-1"]])
+def test_bad_arguments_exit_2(argv, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        estimate.main(argv)
+    assert exit_info.value.code == 2 and "must be" in capsys.readouterr().err

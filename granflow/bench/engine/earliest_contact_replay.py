@@ -44,7 +44,7 @@ import numba as nb
 import numpy as np
 
 import granflow as gf
-from granflow.shapes.disk_pair import APPROACH_TOL, F_TOL, safe_step
+from granflow.shapes.disk_pair import APPROACH_TOL, F_TOL, SERIES_MAX, safe_step
 from granflow.shapes.fused_disks import (BATCH_WORK_COLS, HEADER, LEFT, PAUSED, TOUCHES,
                                          W_STEPS, _extents, _translating_min,
                                          fused_earliest_contact, fused_time_to_contact)
@@ -178,7 +178,7 @@ def cis(x):
 @nb.njit(inline="always")
 def turned_estrin(c0, s0, x):
     """``disk_pair.turned`` with the series in Estrin's form (a shorter chain)."""
-    if -0.5 <= x <= 0.5:
+    if -SERIES_MAX <= x <= SERIES_MAX:
         x2 = x * x
         x4 = x2 * x2
         x8 = x4 * x4

@@ -96,6 +96,9 @@ def main(argv=None):
     parser.add_argument("--periodic", action="store_true",
                         help="elastic bodies in a periodic box instead of sheared ones")
     args = parser.parse_args(argv)
+    if args.n < 2 or not args.aspect >= 0.0 or not args.dt > 0.0 or not args.time > 0.0 \
+            or not all(skin > 0.0 for skin in args.skins):
+        parser.error("--n must be >= 2, --aspect >= 0, and --dt, --time and every skin > 0")
     shape = gf.Disk() if args.aspect == 0 else gf.FusedDisks.dumbbell(args.aspect)
     scene = (gf.Scene(shape, gf.NormalRestitution(1.0), gf.Periodic()) if args.periodic
              else gf.Scene(shape, gf.NormalRestitution(0.8), gf.LeesEdwards(1.0)))
